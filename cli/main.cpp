@@ -1,0 +1,47 @@
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <spdlog/spdlog.h>
+
+#include "cli/command_context.h"
+#include "core/errors.h"
+#include "core/logging.h"
+
+namespace {
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "gnm: deploy a General Navigation Model on any robot.\n"
+      "Record a topological map by teleoperation, prune and link it with the model's temporal\n"
+      "distances, plan with Dijkstra, and drive a robot (or the built-in simulator) to a goal image."};
+  app.set_version_flag("--version", std::string("gnm ") + GNM_VERSION);
+  app.require_subcommand(1);
+  bool verbose = false;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Show debug messages");
+  app.add_flag("-q,--quiet", quiet, "Show errors only");
+
+  gnm::cli::CommandContext ctx;
+  gnm::cli::registerRobotsCommands(app, ctx);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  gnm::setupLogging(quiet ? gnm::Verbosity::kQuiet
+                          : verbose ? gnm::Verbosity::kVerbose : gnm::Verbosity::kNormal);
+  if (!ctx.run) return 0;
+  try {
+    return ctx.run();
+  } catch (const gnm::InputError& e) {
+    std::cerr << "gnm: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "gnm: failed: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}

@@ -1,0 +1,28 @@
+# Clearpath Jackal UGV: a deployment robot of the paper, and the platform of RECON, Berkeley, SCAND-J.
+name: jackal
+description: Clearpath Jackal UGV with a PCB fisheye camera (deployment robot; RECON/SCAND-J platform)
+sources:
+  - "max_v 2.0 m/s: GNM Table I (Berkeley and SCAND-J datasets; RECON drove at 1 m/s); Clearpath spec 2.0 m/s"
+  - "max_w 4.0 rad/s: Clearpath Jackal spec (approximate)"
+  - "radius 0.33 m: Jackal footprint 508 x 430 mm (Clearpath spec)"
+  - "camera height 0.35 m and fisheye FOV 150 deg: estimates for a PCB fisheye on the top plate"
+drive: differential
+max_v: 2.0
+max_w: 4.0
+frame_rate: 4
+max_acc: 2.0
+max_alpha: 4.0
+geometry:
+  radius: 0.33
+camera:
+  width: 160
+  height: 120
+  model: fisheye
+  fov_deg: 150
+  mount_height: 0.35
+  offset: [0.2, 0.0]
+controller:
+  type: authors
+  waypoint_index: 2
+driver:
+  type: sim

@@ -1,0 +1,28 @@
+# RC car: the CoryHall data platform (GNM Table I, dataset 3).
+name: rc_car
+description: 1/10-scale RC car with a forward camera, CoryHall data platform
+sources:
+  - "max_v 1.2 m/s: GNM Table I (CoryHall)"
+  - "wheelbase 0.33 m, max steer 25 deg: typical 1/10-scale chassis (estimates)"
+  - "camera pinhole 90 deg at 0.2 m: estimates"
+drive: ackermann
+max_v: 1.2
+max_w: 2.0
+frame_rate: 4
+max_acc: 2.0
+geometry:
+  radius: 0.25
+  wheelbase: 0.33
+  max_steer_deg: 25
+camera:
+  width: 160
+  height: 120
+  model: pinhole
+  fov_deg: 90
+  mount_height: 0.2
+  offset: [0.15, 0.0]
+controller:
+  type: pure_pursuit
+  waypoint_index: 2
+driver:
+  type: sim

@@ -1,0 +1,29 @@
+# DJI (Ryze) Tello quadrotor: a deployment robot of the paper; no aerial data was in training.
+name: tello
+description: DJI Tello quadrotor holding a fixed altitude, forward camera (deployment robot)
+sources:
+  - "camera 82.6 deg FOV, 960x720 stream resized to 160x120: Ryze Tello spec sheet"
+  - "radius 0.10 m: 98 x 92.5 mm frame without guards (Tello spec sheet)"
+  - "max_v 0.5 m/s: an indoor navigation speed well under the Tello's 8 m/s top speed"
+  - "velocity_lag 0.3 s: first-order response of the attitude loop, estimated"
+drive: holonomic
+max_v: 0.5
+max_w: 1.0
+frame_rate: 4
+max_acc: 1.0
+max_alpha: 2.0
+velocity_lag: 0.3
+geometry:
+  radius: 0.10
+camera:
+  width: 160
+  height: 120
+  model: pinhole
+  fov_deg: 82.6
+  mount_height: 1.0
+  pitch_deg: 0
+controller:
+  type: holonomic
+  waypoint_index: 2
+driver:
+  type: sim

@@ -1,0 +1,1 @@
+gnm_room(mapping DEPS gnm_core ${OMPL_LIBRARIES} SQLite::SQLite3 Boost::headers)

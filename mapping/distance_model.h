@@ -1,0 +1,29 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace gnm {
+
+// What the map needs from a navigation model: the predicted temporal distance (in steps of the
+// model's training spacing) from an observation context to each of a batch of goal images. The
+// distance is not symmetric. mapping/ knows models only through this interface; policy/'s GNM
+// runtime implements it.
+class DistanceModel {
+ public:
+  virtual ~DistanceModel() = default;
+
+  // How many frames a context holds (the model's context_size + 1), oldest first.
+  virtual int contextLength() const = 0;
+  // One distance per goal; `context` has contextLength() BGR images, `goals` any number.
+  virtual std::vector<float> distances(const std::vector<cv::Mat>& context,
+                                       const std::vector<cv::Mat>& goals) = 0;
+  // A compact description of a single image for cheap candidate search (cosine similarity).
+  virtual std::vector<float> embedding(const std::vector<cv::Mat>& context) = 0;
+  // Identifies the model in the map's edge records.
+  virtual std::string name() const = 0;
+};
+
+}  // namespace gnm

@@ -1,0 +1,1 @@
+gnm_room(policy DEPS gnm_core gnm_mapping gnm_robots ${OpenCV_LIBS})

@@ -1,0 +1,137 @@
+#include "robots/robot_config.h"
+
+#include <map>
+
+namespace gnm {
+namespace {
+
+constexpr double kMaxPinholeFovDeg = 170.0;  // beyond this a pinhole image is mostly stretch
+constexpr double kMaxFisheyeFovDeg = 200.0;  // the equidistant model the renderer supports
+constexpr int kMaxImageSide = 4096;
+
+// The settings each driver type understands, besides `type` and `watchdog_timeout`.
+const std::map<std::string, std::vector<std::string>>& driverKeys() {
+  static const std::map<std::string, std::vector<std::string>> keys = {
+      {"sim", {"realtime"}},
+      {"process", {"command", "args", "startup_timeout", "camera"}},
+      {"tello", {"address", "command_port", "state_port", "video_url", "takeoff", "response_timeout"}},
+      {"ros", {"cmd_vel_topic", "image_topic", "odom_topic", "master_uri"}},
+  };
+  return keys;
+}
+
+CameraConfig readCamera(const ConfigNode& n) {
+  n.allowOnly({"width", "height", "model", "fov_deg", "mount_height", "pitch_deg", "yaw_deg",
+               "offset"});
+  CameraConfig c;
+  c.width = n.integer("width", NumberRange::closed(1, kMaxImageSide));
+  c.height = n.integer("height", NumberRange::closed(1, kMaxImageSide));
+  c.model = n.choice("model", {"pinhole", "fisheye"}) == "fisheye" ? CameraModel::kFisheye
+                                                                     : CameraModel::kPinhole;
+  if (c.model == CameraModel::kFisheye) {
+    const double fov = n.number("fov_deg", NumberRange::leftOpen(0, kMaxFisheyeFovDeg));
+    c.fov_deg = fov;
+  } else {
+    c.fov_deg = n.number("fov_deg", NumberRange::leftOpen(0, kMaxPinholeFovDeg));
+  }
+  c.mount_height = n.number("mount_height", NumberRange::nonNegative());
+  c.pitch_deg = n.numberOr("pitch_deg", 0.0, NumberRange::closed(-90, 90));
+  c.yaw_deg = n.numberOr("yaw_deg", 0.0, NumberRange::closed(-180, 180));
+  if (n.has("offset")) {
+    const auto v = n.numbers("offset", 2);
+    c.offset = Eigen::Vector2d(v[0], v[1]);
+  }
+  return c;
+}
+
+GeometryConfig readGeometry(const ConfigNode& n, DriveType drive) {
+  n.allowOnly({"radius", "wheelbase", "max_steer_deg"});
+  GeometryConfig g;
+  g.radius = n.number("radius", NumberRange::positive());
+  if (drive == DriveType::kAckermann) {
+    g.wheelbase = n.number("wheelbase", NumberRange::positive());
+    g.max_steer_deg = n.number("max_steer_deg", {0.0, 90.0, true, true});
+  } else {
+    if (n.has("wheelbase")) n.fail("wheelbase", "only an ackermann drive has a wheelbase");
+    if (n.has("max_steer_deg")) n.fail("max_steer_deg", "only an ackermann drive steers");
+  }
+  return g;
+}
+
+ControllerConfig readController(const ConfigNode& n) {
+  n.allowOnly({"type", "waypoint_index", "lookahead", "gain"});
+  ControllerConfig c;
+  c.type = n.choice("type", {"authors", "pure_pursuit", "holonomic"});
+  c.waypoint_index = n.integerOr("waypoint_index", c.waypoint_index, NumberRange::nonNegative());
+  c.lookahead = n.numberOr("lookahead", c.lookahead, NumberRange::nonNegative());
+  c.gain = n.numberOr("gain", c.gain, NumberRange::positive());
+  return c;
+}
+
+DriverConfig readDriver(const ConfigNode& n) {
+  DriverConfig d;
+  d.type = n.choice("type", {"sim", "process", "tello", "ros"});
+  std::vector<std::string> allowed = {"type", "watchdog_timeout"};
+  const auto& extra = driverKeys().at(d.type);
+  allowed.insert(allowed.end(), extra.begin(), extra.end());
+  n.allowOnly(allowed);
+  d.watchdog_timeout = n.numberOr("watchdog_timeout", d.watchdog_timeout, NumberRange::positive());
+  d.settings = n;
+  return d;
+}
+
+}  // namespace
+
+const char* toString(DriveType drive) {
+  switch (drive) {
+    case DriveType::kDifferential:
+      return "differential";
+    case DriveType::kAckermann:
+      return "ackermann";
+    case DriveType::kHolonomic:
+      return "holonomic";
+  }
+  return "?";
+}
+
+const char* toString(CameraModel model) {
+  return model == CameraModel::kFisheye ? "fisheye" : "pinhole";
+}
+
+RobotConfig RobotConfig::load(const std::string& path) {
+  RobotConfig r = fromNode(ConfigNode::loadFile(path));
+  r.file = path;
+  return r;
+}
+
+RobotConfig RobotConfig::fromNode(const ConfigNode& root) {
+  root.allowOnly({"name", "description", "sources", "drive", "max_v", "max_w", "frame_rate",
+                  "max_acc", "max_alpha", "velocity_lag", "geometry", "camera", "controller",
+                  "driver"});
+  RobotConfig r;
+  r.file = root.file();
+  r.name = root.string("name");
+  r.description = root.stringOr("description", "");
+  if (root.has("sources")) r.sources = root.strings("sources");
+  const std::string drive = root.choice("drive", {"differential", "ackermann", "holonomic"});
+  r.drive = drive == "ackermann"   ? DriveType::kAckermann
+            : drive == "holonomic" ? DriveType::kHolonomic
+                                   : DriveType::kDifferential;
+  r.max_v = root.number("max_v", NumberRange::positive());
+  r.max_w = root.number("max_w", NumberRange::positive());
+  r.frame_rate = root.number("frame_rate", NumberRange::positive());
+  r.max_acc = root.numberOr("max_acc", r.max_acc, NumberRange::positive());
+  r.max_alpha = root.numberOr("max_alpha", r.max_alpha, NumberRange::positive());
+  r.velocity_lag = root.numberOr("velocity_lag", r.velocity_lag, NumberRange::nonNegative());
+  r.geometry = readGeometry(root.child("geometry"), r.drive);
+  r.camera = readCamera(root.child("camera"));
+  if (auto c = root.optionalChild("controller")) {
+    r.controller = readController(*c);
+  } else if (r.drive == DriveType::kHolonomic) {
+    r.controller.type = "holonomic";
+  }
+  if (auto d = root.optionalChild("driver")) r.driver = readDriver(*d);
+  return r;
+}
+
+}  // namespace gnm
