@@ -1,0 +1,124 @@
+#include "mapping/linker.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "mapping/node_context.h"
+
+namespace gnm {
+namespace {
+
+struct CellKey {
+  long long x, y;
+  bool operator==(const CellKey& o) const { return x == o.x && y == o.y; }
+};
+struct CellHash {
+  std::size_t operator()(const CellKey& k) const {
+    return std::hash<long long>()(k.x * 73856093LL ^ k.y * 19349663LL);
+  }
+};
+
+}  // namespace
+
+Linker::Linker(DistanceModel& model, NodeImages& images, LinkerOptions options)
+    : model_(model), images_(images), options_(options) {
+  if (!(options_.threshold > 0)) throw std::invalid_argument("Linker: threshold must be > 0");
+  if (options_.batch == 0) throw std::invalid_argument("Linker: batch must be >= 1");
+}
+
+std::vector<std::pair<NodeId, NodeId>> Linker::candidates(const TopoMap& map,
+                                                          NodeEmbeddings& embeddings) {
+  std::set<std::pair<NodeId, NodeId>> pairs;
+  auto add = [&](NodeId a, NodeId b) {
+    if (a == b) return;
+    pairs.insert({std::min(a, b), std::max(a, b)});
+  };
+  // 1. Observation similarity over the whole map.
+  if (options_.top_k > 0) {
+    for (const auto& [id, near] : embeddings.allNearest(options_.top_k))
+      for (NodeId other : near) add(id, other);
+  }
+  // 2. Odometry neighbourhood within each traversal (a grid of radius-sized cells), or the
+  //    capture-order neighbourhood where a node has no odometry.
+  const double r = options_.odometry_radius;
+  for (int t : map.traversals()) {
+    const std::vector<NodeId> order = map.traversalNodes(t);
+    std::unordered_map<CellKey, std::vector<NodeId>, CellHash> grid;
+    if (r > 0) {
+      for (NodeId id : order) {
+        const auto& odo = map.node(id).odometry;
+        if (!odo) continue;
+        grid[{static_cast<long long>(std::floor(odo->x() / r)),
+              static_cast<long long>(std::floor(odo->y() / r))}]
+            .push_back(id);
+      }
+    }
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const MapNode& n = map.node(order[i]);
+      if (n.odometry && r > 0) {
+        const long long cx = static_cast<long long>(std::floor(n.odometry->x() / r));
+        const long long cy = static_cast<long long>(std::floor(n.odometry->y() / r));
+        for (long long dx = -1; dx <= 1; ++dx)
+          for (long long dy = -1; dy <= 1; ++dy) {
+            const auto it = grid.find({cx + dx, cy + dy});
+            if (it == grid.end()) continue;
+            for (NodeId other : it->second)
+              if (other > n.id && n.odometry->distanceTo(*map.node(other).odometry) <= r)
+                add(n.id, other);
+          }
+      } else if (!n.odometry) {
+        for (int k = 1; k <= options_.order_window && i + k < order.size(); ++k)
+          add(order[i], order[i + k]);
+      }
+    }
+  }
+  return {pairs.begin(), pairs.end()};
+}
+
+LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress& progress) {
+  LinkReport report;
+  if (options_.top_k > 0) {
+    report.embeddings_computed = embeddings.computeAll([&](std::size_t done, std::size_t total) {
+      if (progress) progress("embeddings", done, total);
+    });
+  }
+  const auto pairs = candidates(map, embeddings);
+  report.candidate_pairs = pairs.size();
+  // Both directions of each pair, grouped by the "from" node so one context serves a batch.
+  std::map<NodeId, std::vector<NodeId>> goals;
+  for (const auto& [a, b] : pairs) {
+    if (!map.hasEdge(a, b)) goals[a].push_back(b);
+    if (!map.hasEdge(b, a)) goals[b].push_back(a);
+  }
+  std::size_t total = 0;
+  for (const auto& [from, list] : goals) total += list.size();
+  const std::string model_name = model_.name();
+  const int length = model_.contextLength();
+  for (const auto& [from, list] : goals) {
+    const std::vector<cv::Mat> context = nodeContext(map, images_, from, length);
+    for (std::size_t start = 0; start < list.size(); start += options_.batch) {
+      const std::size_t end = std::min(list.size(), start + options_.batch);
+      std::vector<cv::Mat> batch;
+      for (std::size_t i = start; i < end; ++i) batch.push_back(images_.get(map.node(list[i])));
+      const std::vector<float> d = model_.distances(context, batch);
+      ++report.model_calls;
+      if (d.size() != batch.size())
+        throw std::runtime_error("model " + model_name + " returned " + std::to_string(d.size()) +
+                                 " distances for " + std::to_string(batch.size()) + " goals");
+      for (std::size_t i = start; i < end; ++i) {
+        const double dist = d[i - start];
+        ++report.scored;
+        if (!(dist < options_.threshold)) continue;
+        MapEdge e{from, list[i], std::max(0.0, dist), EdgeKind::kLinked, model_name};
+        if (map.addEdge(e)) report.added.push_back(e);
+      }
+      if (progress) progress("scoring", report.scored, total);
+    }
+  }
+  return report;
+}
+
+}  // namespace gnm

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mapping/distance_model.h"
+#include "mapping/map_edge.h"
+#include "mapping/node_embeddings.h"
+#include "mapping/node_images.h"
+#include "mapping/topo_map.h"
+
+namespace gnm {
+
+struct LinkerOptions {
+  // An edge a -> b is added when the model predicts fewer than this many steps from a to b.
+  static constexpr double kDefaultThreshold = 3.0;  // the authors' close_threshold
+  double threshold = kDefaultThreshold;
+  // Candidates by observation similarity: each node's k most similar nodes (any traversal).
+  std::size_t top_k = 8;
+  // Candidates by odometry, within a traversal only (odometry drifts between traversals):
+  // nodes closer than this many metres.
+  double odometry_radius = 2.0;
+  // For nodes without odometry (imported topomaps): this many neighbours each side in the
+  // traversal's capture order.
+  int order_window = 2;
+  // The most goal images scored in one DistanceModel::distances() call.
+  std::size_t batch = 32;
+};
+
+struct LinkReport {
+  std::size_t candidate_pairs = 0;  // unordered pairs proposed
+  std::size_t scored = 0;           // directed (from, to) distances computed
+  std::size_t model_calls = 0;
+  std::size_t embeddings_computed = 0;
+  std::vector<MapEdge> added;
+};
+
+// Adds directed "linked" edges between nodes of the same or different traversals where the
+// model predicts a short temporal distance. Scaling: candidates are chosen cheaply first (top-k
+// embedding cosine similarity over the whole map, plus the odometry neighbourhood within a
+// traversal), then each direction of each candidate pair is scored by the model, batched as one
+// distances() call per "from" node (its context, see nodeContext()) and up to `batch` goals.
+// Pairs already joined in a direction are not rescored in that direction.
+class Linker {
+ public:
+  using Progress =
+      std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+
+  Linker(DistanceModel& model, NodeImages& images, LinkerOptions options = {});
+  LinkReport link(TopoMap& map, NodeEmbeddings& embeddings, const Progress& progress = {});
+
+  // The unordered candidate pairs (a < b) link() would consider, for inspection and tests.
+  std::vector<std::pair<NodeId, NodeId>> candidates(const TopoMap& map, NodeEmbeddings& embeddings);
+
+ private:
+  DistanceModel& model_;
+  NodeImages& images_;
+  LinkerOptions options_;
+};
+
+}  // namespace gnm

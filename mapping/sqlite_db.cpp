@@ -1,0 +1,85 @@
+#include "mapping/sqlite_db.h"
+
+#include <sqlite3.h>
+
+#include <stdexcept>
+
+#include "core/errors.h"
+
+namespace gnm {
+namespace {
+
+// How long a connection waits for another process's write lock before giving up.
+constexpr int kBusyTimeoutMs = 10000;
+
+bool isDamage(int rc) {
+  const int primary = rc & 0xff;
+  return primary == SQLITE_NOTADB || primary == SQLITE_CORRUPT;
+}
+
+}  // namespace
+
+SqliteDb::SqliteDb(const std::filesystem::path& file, Access access) : file_(file) {
+  int flags = SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX;
+  if (access == Access::kReadOnly) flags |= SQLITE_OPEN_READONLY;
+  if (access == Access::kReadWrite) flags |= SQLITE_OPEN_READWRITE;
+  if (access == Access::kCreate) flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  if (access != Access::kCreate && !std::filesystem::exists(file))
+    throw InputError(file.string() + ": no such file (not a gnm map directory?)");
+  int rc = sqlite3_open_v2(file.c_str(), &db_, flags, nullptr);
+  if (rc != SQLITE_OK && access == Access::kReadOnly) {
+    // A WAL database in a folder we may not write cannot create its -shm file; read it as an
+    // immutable file instead (nobody can be writing a folder that is not writable).
+    sqlite3_close(db_);
+    db_ = nullptr;
+    const std::string uri = "file:" + file.string() + "?mode=ro&immutable=1";
+    rc = sqlite3_open_v2(uri.c_str(), &db_, flags, nullptr);
+  }
+  if (rc != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError(file.string() + ": cannot open the map database (" + msg + ")");
+  }
+  sqlite3_extended_result_codes(db_, 1);
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+}
+
+SqliteDb::~SqliteDb() {
+  if (db_) sqlite3_close_v2(db_);
+}
+
+void SqliteDb::exec(const std::string& sql) {
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+  if (err) sqlite3_free(err);
+  if (rc != SQLITE_OK) fail(rc, sql.substr(0, sql.find_first_of("(;")));
+}
+
+bool SqliteDb::readOnly() const { return sqlite3_db_readonly(db_, "main") == 1; }
+
+void SqliteDb::fail(int rc, const std::string& doing) const {
+  const std::string msg = std::string(sqlite3_errmsg(db_)) + " while " + doing;
+  const int primary = rc & 0xff;
+  if (isDamage(rc))
+    throw InputError(file_.string() + ": the map database is corrupt (" + msg +
+                     "); `gnm map check` reports what it can");
+  if (primary == SQLITE_READONLY)
+    throw InputError(file_.string() + ": the map is read-only (" + msg + ")");
+  if (primary == SQLITE_CANTOPEN || primary == SQLITE_PERM || primary == SQLITE_AUTH)
+    throw InputError(file_.string() + ": " + msg);
+  throw std::runtime_error(file_.string() + ": " + msg);
+}
+
+SqliteDb::Transaction::Transaction(SqliteDb& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+
+SqliteDb::Transaction::~Transaction() {
+  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void SqliteDb::Transaction::commit() {
+  db_.exec("COMMIT");
+  done_ = true;
+}
+
+}  // namespace gnm

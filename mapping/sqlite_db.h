@@ -1,0 +1,49 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+struct sqlite3;
+
+namespace gnm {
+
+// A connection to one SQLite file, with errors that name the file. Damage (not a database, a
+// malformed image), a file that cannot be opened and writes refused as read-only are InputError;
+// anything else is std::runtime_error. Used by MapStore only.
+class SqliteDb {
+ public:
+  enum class Access { kReadOnly, kReadWrite, kCreate };
+
+  SqliteDb(const std::filesystem::path& file, Access access);
+  ~SqliteDb();
+  SqliteDb(const SqliteDb&) = delete;
+  SqliteDb& operator=(const SqliteDb&) = delete;
+
+  void exec(const std::string& sql);
+  // True when the connection cannot write (opened read-only, or the file is not writable).
+  bool readOnly() const;
+  sqlite3* handle() const { return db_; }
+  const std::filesystem::path& file() const { return file_; }
+  [[noreturn]] void fail(int rc, const std::string& doing) const;
+
+  // BEGIN IMMEDIATE on construction (the write lock is taken now, so a transaction never fails
+  // half way for lack of it), ROLLBACK on destruction unless commit() was called.
+  class Transaction {
+   public:
+    explicit Transaction(SqliteDb& db);
+    ~Transaction();
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    void commit();
+
+   private:
+    SqliteDb& db_;
+    bool done_ = false;
+  };
+
+ private:
+  std::filesystem::path file_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace gnm
