@@ -1,0 +1,82 @@
+#include "mapping/linker.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/mapping/map_fixtures.h"
+
+namespace gnm::test {
+namespace {
+
+TEST(Linker, LinksTwoTraversalsOfTheSameCorridorBothWaysWhereClose) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 10, 2));
+  const auto b = f.addTraversal(eastward(1, 0, 10, 2));  // interleaved, the same heading
+  FakeDistanceModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  LinkerOptions opt;
+  opt.threshold = 2.0;
+  opt.top_k = 4;
+  const LinkReport r = Linker(model, f.images, opt).link(f.map, emb);
+  EXPECT_GT(r.added.size(), 0u);
+  // a[i] (x = 2i) is one step behind b[i] (x = 2i + 1): a -> b linked, b -> a[i+1] linked too.
+  EXPECT_TRUE(f.map.hasEdge(a[3], b[3]));
+  EXPECT_TRUE(f.map.hasEdge(b[3], a[4]));
+  EXPECT_FALSE(f.map.hasEdge(b[3], a[3]));  // behind: the model says far, each direction apart
+  for (const auto& e : r.added) {
+    EXPECT_EQ(e.kind, EdgeKind::kLinked);
+    EXPECT_EQ(e.model, "fake");
+    EXPECT_LT(e.distance, 2.0);
+  }
+  EXPECT_EQ(model.bad_contexts, 0u);
+  EXPECT_LE(r.model_calls, f.map.nodeCount());  // one batched call per "from" node
+}
+
+TEST(Linker, CrossingTraversalsAreLinkedOnlyWhereThePredictionIsShort) {
+  FakeMap f;
+  const auto east = f.addTraversal(eastward(0, 10, 20));
+  const auto north = f.addTraversal(northward(10, 0, 20));
+  FakeDistanceModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  Linker(model, f.images, LinkerOptions{}).link(f.map, emb);
+  // Headings differ everywhere, so the fake model never links them.
+  for (const auto& [key, e] : f.map.edges())
+    EXPECT_EQ(f.map.node(e.from).traversal, f.map.node(e.to).traversal);
+}
+
+TEST(Linker, CandidatesComeFromEmbeddingsAndOdometryNotAllPairs) {
+  FakeMap f;
+  f.addTraversal(eastward(0, 0, 30));
+  f.addTraversal(eastward(0, 5, 30));
+  FakeDistanceModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  LinkerOptions opt;
+  opt.top_k = 3;
+  opt.odometry_radius = 1.5;
+  opt.batch = 2;
+  Linker linker(model, f.images, opt);
+  emb.computeAll();
+  const auto pairs = linker.candidates(f.map, emb);
+  const std::size_t n = f.map.nodeCount();
+  EXPECT_LT(pairs.size(), n * (n - 1) / 8);
+  const LinkReport r = linker.link(f.map, emb);
+  EXPECT_LE(model.max_batch, 2u);
+  EXPECT_EQ(r.scored, model.pairs);
+}
+
+TEST(Linker, NodesWithoutOdometryUseCaptureOrderNeighbours) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 6));
+  for (NodeId id : a) f.map.setOdometry(id, std::nullopt);
+  FakeDistanceModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  LinkerOptions opt;
+  opt.top_k = 0;
+  opt.order_window = 2;
+  opt.threshold = 2.5;
+  Linker(model, f.images, opt).link(f.map, emb);
+  EXPECT_TRUE(f.map.hasEdge(a[0], a[2]));  // two ahead: 2 steps
+  EXPECT_FALSE(f.map.hasEdge(a[0], a[3]));
+}
+
+}  // namespace
+}  // namespace gnm::test
