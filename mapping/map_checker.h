@@ -1,0 +1,44 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mapping/map_node.h"
+
+namespace gnm {
+
+// What `gnm map check` found in a map directory, and what --repair did about it.
+struct MapCheckReport {
+  bool readable = true;   // false: the database could not be read at all (see `problem`)
+  std::string problem;    // why not, when !readable
+  std::string integrity;  // SQLite's quick_check: "ok" or its first complaint
+  int format_version = 0;
+  std::size_t nodes = 0, edges = 0;
+  // Dangling rows: node rows whose image file is missing or not a PNG, and edge / tag /
+  // embedding rows that name a node that does not exist.
+  std::vector<std::pair<NodeId, std::string>> bad_images;  // (node, "images/..png: missing")
+  std::vector<std::pair<NodeId, NodeId>> dangling_edges;
+  std::size_t dangling_tags = 0, dangling_embeddings = 0;
+  // Files no row refers to: complete images are reported only; .tmp files (a frame in flight
+  // when a recorder was killed, never part of the map) are removed by --repair.
+  std::vector<std::string> orphan_images;
+  std::vector<std::string> partial_images;
+  std::size_t components = 0;  // weakly connected components of the graph (informational)
+
+  bool repaired = false;
+  std::size_t rows_removed = 0;
+  std::size_t files_removed = 0;
+
+  // No dangling rows, no partial files, a sound database.
+  bool clean() const;
+  std::string summary() const;  // one line
+};
+
+// Checks a map directory; with `repair`, removes dangling rows (in one transaction) and partial
+// .tmp image files, nothing else. Never throws for a damaged map: the report says what is wrong.
+MapCheckReport checkMap(const std::filesystem::path& dir, bool repair);
+
+}  // namespace gnm
