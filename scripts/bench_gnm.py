@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""Latency of the GNM in PyTorch eager and in OpenCV DNN (the exported bundle), same machine.
+
+    bench_gnm.py [--checkpoint F.pth --bundle NAME.yaml] [--threads 2] [--batch 1,20]
+                 [--repeats 20]
+
+Without --checkpoint/--bundle a random full-size network (width 1.0, context 5, 8.66 M
+parameters, make_authors_checkpoint.py) is saved and exported to a temporary directory first.
+Each engine then runs in its own process (PyTorch's OpenMP pool and OpenCV's thread pool in one
+process slow each other down badly on 2 cores, and the C++ runtime has only OpenCV). Note that
+OpenMP's spinning barriers make PyTorch collapse (10x and worse) when other work competes for
+the cores: benchmark on an otherwise idle machine. Milliseconds per call:
+  torch pairs     model(obs[N], goal[N]): N (observation, goal) pairs, the authors' forward
+  torch shared    encode_observation(obs[1]) + predict_from_encoding for N goals
+  opencv pairs    obs graph at N + goal graph at N
+  opencv shared   obs graph at 1 + goal graph at N (the runtime's localisation query)
+as median / min over --repeats calls after two warm-up calls; then OpenCV with N alternating
+between two sizes (a window that changes size between steps) and each process's peak RSS.
+"""
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def timed(fn, repeats: int):
+    fn()
+    fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - t0) * 1000.0)
+    return [float(np.median(times)), float(np.min(times))]
+
+
+def peak_rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def bench_torch(args, batches):
+    import torch
+    import gnm_checkpoint
+    import gnm_preprocess
+    torch.set_num_threads(args.threads)
+    model = gnm_checkpoint.load_checkpoint(args.checkpoint).model
+    k = model.context_size
+    w, h = args.image_size
+    rng = np.random.default_rng(0)
+    out = {"torch_version": str(torch.__version__)}
+    for n in batches:
+        obs = torch.from_numpy(gnm_preprocess.random_frames(rng, n, k + 1, h, w))
+        goal = torch.from_numpy(gnm_preprocess.random_frames(rng, n, 1, h, w))
+        goal_img = torch.cat([obs[:1].expand(n, -1, -1, -1), goal], dim=1).contiguous()
+
+        def pairs():
+            with torch.no_grad():
+                model(obs, goal)
+
+        def shared():
+            with torch.no_grad():
+                e = model.encode_observation(obs[:1])
+                model.predict_from_encoding(e.expand(n, -1), goal_img)
+
+        out[f"pairs_{n}"] = timed(pairs, args.repeats)
+        out[f"shared_{n}"] = timed(shared, args.repeats)
+    out["peak_rss_mib"] = peak_rss_mib()
+    return out
+
+
+def bench_opencv(args, batches):
+    import cv2
+    import gnm_opencv
+    import gnm_preprocess
+    cvb, meta = gnm_opencv.OpenCVBundle.from_yaml(args.bundle, args.threads)
+    k = int(meta["context_size"])
+    w, h = meta["image_size"]
+    rng = np.random.default_rng(0)
+    out = {"opencv_version": str(cv2.__version__)}
+    for n in batches:
+        obs = gnm_preprocess.random_frames(rng, n, k + 1, h, w)
+        goal = gnm_preprocess.random_frames(rng, n, 1, h, w)
+        pair_img = np.concatenate([obs, goal], axis=1)
+        shared_img = np.concatenate([np.repeat(obs[:1], n, axis=0), goal], axis=1)
+
+        def pairs():
+            cvb.predict(cvb.encode(obs), pair_img)
+
+        def shared():
+            cvb.predict(cvb.encode(obs[:1]), shared_img)
+
+        out[f"pairs_{n}"] = timed(pairs, args.repeats)
+        out[f"shared_{n}"] = timed(shared, args.repeats)
+    n = max(batches)
+    if n > 1:
+        obs1 = gnm_preprocess.random_frames(rng, 1, k + 1, h, w)
+        imgs = [np.concatenate([np.repeat(obs1, m, axis=0),
+                                gnm_preprocess.random_frames(rng, m, 1, h, w)], axis=1)
+                for m in (n, n - 1)]
+        state = {"i": 0}
+
+        def alternating():
+            cvb.predict(cvb.encode(obs1), imgs[state["i"] % 2])
+            state["i"] += 1
+
+        out["alternating"] = [n, n - 1] + timed(alternating, args.repeats)
+    out["peak_rss_mib"] = peak_rss_mib()
+    return out
+
+
+def prepare_random(tmp: str, threads: int):
+    """A random width-1.0 GNM saved as the authors do (BatchNorm calibrated, so activations
+    are realistic: default-init statistics make them vanish into float denormals, which
+    slows CPUs down and would distort the timings), and its exported bundle."""
+    import export_gnm
+    ckpt = os.path.join(tmp, "random_gnm.pth")
+    proc = subprocess.run([sys.executable, os.path.join(HERE, "make_authors_checkpoint.py"),
+                           "--out", ckpt, "--width", "1.0", "--cpu-tags"],
+                          capture_output=True, text=True)
+    if proc.returncode != 0:
+        sys.stderr.write(proc.stderr)
+        raise SystemExit(proc.returncode)
+    name = os.path.join(tmp, "random_gnm")
+    rc = export_gnm.main([ckpt, "--out", name, "--threads", str(threads)])
+    if rc != 0:
+        raise SystemExit(rc)
+    return ckpt, name + ".yaml"
+
+
+def child(engine: str, args, batches) -> dict:
+    cmd = [sys.executable, os.path.abspath(__file__), "--engine", engine, "--checkpoint",
+           args.checkpoint, "--bundle", args.bundle, "--threads", str(args.threads),
+           "--batch", args.batch, "--repeats", str(args.repeats)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=HERE)
+    if proc.returncode != 0:
+        sys.stderr.write(proc.stderr)
+        raise SystemExit(proc.returncode)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description="PyTorch vs OpenCV DNN latency of a GNM.")
+    p.add_argument("--checkpoint", help="checkpoint (default: random width-1.0 network)")
+    p.add_argument("--bundle", help="bundle yaml exported from that checkpoint")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--batch", default="1,20", help="comma-separated batch sizes")
+    p.add_argument("--repeats", type=int, default=20)
+    p.add_argument("--engine", choices=["torch", "opencv"], help=argparse.SUPPRESS)
+    args = p.parse_args(argv)
+    batches = [int(b) for b in args.batch.split(",")]
+    sys.path.insert(0, HERE)
+    if args.engine:
+        import yaml
+        with open(args.bundle) as f:
+            args.image_size = yaml.safe_load(f)["image_size"]
+        result = (bench_torch if args.engine == "torch" else bench_opencv)(args, batches)
+        print(json.dumps(result))
+        return 0
+    if bool(args.checkpoint) != bool(args.bundle):
+        print("bench_gnm: error: give both --checkpoint and --bundle, or neither",
+              file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory(prefix="bench_gnm.") as tmp:
+        if not args.checkpoint:
+            args.checkpoint, args.bundle = prepare_random(tmp, args.threads)
+        t = child("torch", args, batches)
+        c = child("opencv", args, batches)
+    print(f"{args.threads} threads; torch {t['torch_version']}, OpenCV {c['opencv_version']}; "
+          "median / min ms per call")
+    print(f"{'batch':>5}  {'torch pairs':>15}  {'torch shared':>15}  {'opencv pairs':>15}  "
+          f"{'opencv shared':>15}")
+    for n in batches:
+        cells = [t[f"pairs_{n}"], t[f"shared_{n}"], c[f"pairs_{n}"], c[f"shared_{n}"]]
+        print(f"{n:>5}  " + "  ".join(f"{m:6.1f} / {lo:6.1f}" for m, lo in cells))
+    if "alternating" in c:
+        a = c["alternating"]
+        print(f"opencv shared, N alternating {a[0]}/{a[1]}: {a[2]:.1f} / {a[3]:.1f} ms")
+    print(f"peak RSS: torch process {t['peak_rss_mib']:.0f} MiB, OpenCV process "
+          f"{c['peak_rss_mib']:.0f} MiB")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
