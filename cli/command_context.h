@@ -17,5 +17,7 @@ struct CommandContext {
 
 // Each command group registers its subcommands here; one file per group (cli/<group>_commands.cpp).
 void registerRobotsCommands(CLI::App& app, CommandContext& ctx);
+void registerMapCommands(CLI::App& app, CommandContext& ctx);
+void registerPlanCommands(CLI::App& app, CommandContext& ctx);
 
 }  // namespace gnm::cli

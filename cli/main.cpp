@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
 
   gnm::cli::CommandContext ctx;
   gnm::cli::registerRobotsCommands(app, ctx);
+  gnm::cli::registerMapCommands(app, ctx);
+  gnm::cli::registerPlanCommands(app, ctx);
 
   try {
     app.parse(argc, argv);

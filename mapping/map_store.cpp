@@ -145,7 +145,15 @@ MapStore MapStore::open(const fs::path& dir, OpenOptions options) {
       dir / kDatabaseFile, write ? SqliteDb::Access::kReadWrite : SqliteDb::Access::kReadOnly);
   MapStore store(dir, std::move(db), write);
   if (write && !store.db_->readOnly()) configureConnection(*store.db_, true);
-  store.readMetadata();
+  try {
+    store.readMetadata();
+  } catch (const InputError&) {
+    // A WAL database in a folder nobody may write cannot make its -shm file; read it as an
+    // immutable file (no writer can be at work there) or report the first error.
+    if (::access(dir.c_str(), W_OK) == 0) throw;
+    store.db_ = std::make_unique<SqliteDb>(dir / kDatabaseFile, SqliteDb::Access::kImmutable);
+    store.readMetadata();
+  }
   if (options.verify_images) store.verifyImages();
   return store;
 }

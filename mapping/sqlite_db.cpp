@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/errors.h"
@@ -21,20 +22,26 @@ bool isDamage(int rc) {
 
 SqliteDb::SqliteDb(const std::filesystem::path& file, Access access) : file_(file) {
   int flags = SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX;
-  if (access == Access::kReadOnly) flags |= SQLITE_OPEN_READONLY;
+  if (access == Access::kReadOnly || access == Access::kImmutable) flags |= SQLITE_OPEN_READONLY;
   if (access == Access::kReadWrite) flags |= SQLITE_OPEN_READWRITE;
   if (access == Access::kCreate) flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   if (access != Access::kCreate && !std::filesystem::exists(file))
     throw InputError(file.string() + ": no such file (not a gnm map directory?)");
-  int rc = sqlite3_open_v2(file.c_str(), &db_, flags, nullptr);
-  if (rc != SQLITE_OK && access == Access::kReadOnly) {
-    // A WAL database in a folder we may not write cannot create its -shm file; read it as an
-    // immutable file instead (nobody can be writing a folder that is not writable).
-    sqlite3_close(db_);
-    db_ = nullptr;
-    const std::string uri = "file:" + file.string() + "?mode=ro&immutable=1";
-    rc = sqlite3_open_v2(uri.c_str(), &db_, flags, nullptr);
+  std::string name = file.string();
+  if (access == Access::kImmutable) {
+    std::string uri = "file:";
+    for (char c : std::filesystem::absolute(file).string()) {
+      if (c == '%' || c == '?' || c == '#') {
+        char buf[4];
+        std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(c));
+        uri += buf;
+      } else {
+        uri += c;
+      }
+    }
+    name = uri + "?mode=ro&immutable=1";
   }
+  const int rc = sqlite3_open_v2(name.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close(db_);

@@ -12,7 +12,9 @@ namespace gnm {
 // anything else is std::runtime_error. Used by MapStore only.
 class SqliteDb {
  public:
-  enum class Access { kReadOnly, kReadWrite, kCreate };
+  // kImmutable reads a file nobody can be writing (its folder is not writable): SQLite then
+  // needs no -shm file, which a WAL database in such a folder could not create.
+  enum class Access { kReadOnly, kReadWrite, kCreate, kImmutable };
 
   SqliteDb(const std::filesystem::path& file, Access access);
   ~SqliteDb();

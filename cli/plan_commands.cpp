@@ -1,0 +1,89 @@
+// gnm plan MAP --from A --to B: the subgoal sequence Dijkstra picks.
+#include <iomanip>
+
+#include "cli/command_context.h"
+#include "core/json_writer.h"
+#include "mapping/map_store.h"
+#include "mapping/planner.h"
+
+namespace gnm::cli {
+namespace {
+
+void writeNodeJson(JsonWriter& j, const MapNode& n) {
+  j.beginObject().field("id", static_cast<long long>(n.id)).field("name", n.name);
+  j.field("traversal", n.traversal).field("time", n.time).field("image", n.image);
+  if (n.odometry) {
+    j.key("odometry").numbers({n.odometry->x(), n.odometry->y(), n.odometry->yaw()});
+  } else {
+    j.key("odometry").null();
+  }
+  j.endObject();
+}
+
+}  // namespace
+
+void registerPlanCommands(CLI::App& app, CommandContext& ctx) {
+  auto* cmd = app.add_subcommand(
+      "plan", "The subgoal sequence Dijkstra picks through a map (exit 1 when there is no path)");
+  auto dir = std::make_shared<std::string>();
+  auto from = std::make_shared<std::string>();
+  auto to = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("map", *dir, "The map directory")->required();
+  cmd->add_option("--from", *from, "Start node (id or name)")->required();
+  cmd->add_option("--to", *to, "Goal node (id or name)")->required();
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([&ctx, dir, from, to, json] {
+    ctx.run = [&ctx, dir, from, to, json] {
+      MapStore store = MapStore::open(*dir);
+      const TopoMap map = store.load();
+      const NodeId a = map.resolve(*from), b = map.resolve(*to);
+      const auto path = Planner(map).plan(a, b);
+      if (*json) {
+        JsonWriter j;
+        j.beginObject().field("map", *dir).field("from", static_cast<long long>(a));
+        j.field("to", static_cast<long long>(b)).field("found", path.has_value());
+        if (path) {
+          j.field("cost", path->cost).key("nodes").beginArray();
+          for (NodeId id : path->nodes) writeNodeJson(j, map.node(id));
+          j.endArray().key("edges").beginArray();
+          for (const auto& e : path->edges) {
+            j.beginObject().field("from", static_cast<long long>(e.from));
+            j.field("to", static_cast<long long>(e.to)).field("distance", e.distance);
+            j.field("kind", toString(e.kind)).field("model", e.model).endObject();
+          }
+          j.endArray();
+        }
+        j.endObject();
+        ctx.out << j.str() << "\n";
+        return path ? 0 : 1;
+      }
+      if (!path) {
+        ctx.out << "no path from " << a << " to " << b << " in " << *dir
+                << " (edges are directed; `gnm map link` adds edges between traversals)\n";
+        return 1;
+      }
+      ctx.out << "path " << a << " -> " << b << ": " << path->nodes.size() << " nodes, "
+              << path->edges.size() << " edges, predicted " << std::fixed << std::setprecision(2)
+              << path->cost << " steps\n";
+      for (std::size_t i = 0; i < path->nodes.size(); ++i) {
+        const MapNode& n = map.node(path->nodes[i]);
+        ctx.out << "  " << std::setw(6) << n.id;
+        if (i > 0) {
+          const MapEdge& e = path->edges[i - 1];
+          ctx.out << "  +" << std::setw(6) << e.distance << "  " << std::left << std::setw(8)
+                  << toString(e.kind) << std::right;
+        } else {
+          ctx.out << "  " << std::setw(7) << "start"
+                  << "  " << std::setw(8) << "";
+        }
+        ctx.out << "  traversal " << n.traversal;
+        if (!n.name.empty()) ctx.out << "  " << n.name;
+        ctx.out << "\n";
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace gnm::cli
