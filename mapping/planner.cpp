@@ -6,6 +6,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <boost/graph/dijkstra_shortest_paths_no_color_map.hpp>
 #include <boost/property_map/property_map.hpp>
 #include <limits>
 #include <stdexcept>
@@ -138,7 +139,7 @@ struct Planner::Impl {
     // stored vertex_index property, which PlannerData does not renumber on removal.
     boost::typed_identity_property_map<std::size_t> identity;
     try {
-      boost::dijkstra_shortest_paths(
+      boost::dijkstra_shortest_paths_no_color_map(
           g, source,
           boost::predecessor_map(boost::make_iterator_property_map(pred.begin(), identity))
               .distance_map(boost::make_iterator_property_map(dist.begin(), identity))
