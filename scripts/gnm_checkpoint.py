@@ -48,6 +48,7 @@ line saying what was expected; command-line tools print it and exit 2.
 
 import os
 import pickle
+import warnings
 import zipfile
 from dataclasses import dataclass, field
 from typing import Any, Dict, Mapping, Optional
@@ -179,15 +180,18 @@ def _torch_load(path: str) -> Any:
     directly where they exist (torch 1.13 - 2.x); otherwise torch.load is used.
     """
     ser = torch.serialization
-    if not all(hasattr(ser, n) for n in ("_load", "_legacy_load", "_open_zipfile_reader")):
-        return torch.load(path, map_location="cpu", pickle_module=_PickleModule)
-    with open(path, "rb") as f:
-        if zipfile.is_zipfile(f):
+    with warnings.catch_warnings():
+        # legacy files warn that the stand-ins' source code differs from the pickled one's
+        warnings.simplefilter("ignore")
+        if not all(hasattr(ser, n) for n in ("_load", "_legacy_load", "_open_zipfile_reader")):
+            return torch.load(path, map_location="cpu", pickle_module=_PickleModule)
+        with open(path, "rb") as f:
+            if zipfile.is_zipfile(f):
+                f.seek(0)
+                with ser._open_zipfile_reader(f) as archive:
+                    return ser._load(archive, "cpu", _PickleModule, encoding="utf-8")
             f.seek(0)
-            with ser._open_zipfile_reader(f) as archive:
-                return ser._load(archive, "cpu", _PickleModule, encoding="utf-8")
-        f.seek(0)
-        return ser._legacy_load(f, "cpu", _PickleModule, encoding="utf-8")
+            return ser._legacy_load(f, "cpu", _PickleModule, encoding="utf-8")
 
 
 def _read(path: str) -> Any:
@@ -214,6 +218,8 @@ def _read(path: str) -> Any:
             ValueError, KeyError, AttributeError, TypeError, IndexError, OSError,
             UnicodeDecodeError, ImportError) as e:
         reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        if isinstance(e, EOFError) or "Ran out of input" in reason:
+            reason = f"it ends too early, truncated? ({reason})"
         raise CheckpointError(f"{path}: cannot be read ({reason}); {expected}") from None
 
 

@@ -3,7 +3,7 @@
 
     make_authors_checkpoint.py --out F.pth [--width 0.25] [--seed 0]
         [--style drive-any-robot|visualnav-transformer] [--data-parallel] [--cpu-tags]
-        [--probe-out P.npz]
+        [--legacy-format] [--probe-out P.npz]
 
 The file is what test code cannot download: torch.save of
   drive-any-robot:        {"epoch", "model", "optimizer", "avg_eval_loss"}
@@ -232,8 +232,9 @@ def build_checkpoint(args) -> dict:
         else:
             ckpt["avg_total_test_loss"] = loss
             ckpt["scheduler"] = torch.optim.lr_scheduler.CosineAnnealingLR(optimizer, T_max=30)
-        with cuda_location_tags(not args.cpu_tags):
-            torch.save(ckpt, args.out)
+        with cuda_location_tags(not args.cpu_tags), warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # legacy format: "couldn't retrieve source code"
+            torch.save(ckpt, args.out, _use_new_zipfile_serialization=not args.legacy_format)
         if args.probe_out:
             # the authors'-style module's own answers on fixed inputs, for a converter test
             obs = image_like(3, args.context_size + 1, gen)
@@ -262,6 +263,8 @@ def main(argv=None) -> int:
     p.add_argument("--data-parallel", action="store_true", help="wrap in nn.DataParallel")
     p.add_argument("--probe-out", metavar="F.npz",
                    help="also save inputs and this module's outputs (obs, goal, dist, action)")
+    p.add_argument("--legacy-format", action="store_true",
+                   help="torch's pre-1.6 serialisation (one pickle stream, no zip)")
     p.add_argument("--cpu-tags", action="store_true",
                    help="tag storages 'cpu' instead of 'cuda:0'")
     args = p.parse_args(argv)

@@ -182,6 +182,20 @@ class ExportTest(unittest.TestCase):
         self.assertEqual(rc, 2)
         self.assertIn("not the checkpoint this bundle came from", err)
 
+    def test_legacy_serialisation(self):
+        path = self.path("legacy.pth")
+        rc, out, err = run("make_authors_checkpoint.py", "--out", path, "--legacy-format",
+                           "--data-parallel")
+        self.assertEqual(rc, 0, err)
+        rc, out, err = self.export(path, "legacy")
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(err, "")
+        with open(path, "rb") as f:
+            data = f.read()
+        with open(self.path("legacy_truncated.pth"), "wb") as f:
+            f.write(data[:100000])
+        self.assert_rejected(self.path("legacy_truncated.pth"), "truncated?")
+
     def test_tolerance_failure_writes_nothing(self):
         rc, out, err = self.export(self.dar, "strict", "--tolerance", "1e-12")
         self.assertEqual(rc, 1)
