@@ -15,9 +15,12 @@ distance and the waypoints after cumsum + angle normalisation (the authors' forw
 raw head and the observation embedding. The bundle's ONNX graphs are run through OpenCV as well
 and their max abs difference from PyTorch is recorded.
 
-Written next to ref.yaml (stem = ref): raw little-endian float32 arrays in C order, each listed
-in ref.yaml under ``tensors`` with its shape:
+Written next to ref.yaml (stem = ref): raw little-endian arrays in C order, each listed in
+ref.yaml under ``tensors`` with its dtype and shape:
     ref.context<i>.f32, ref.goal<j>.f32   each preprocessed frame, [3, H, W]
+    ref.context<i>.resized.u8, ...        crop_4_3_bicubic only: the uint8 RGB [H, W, 3] image
+                                          right after Pillow's resize (the bicubic port's
+                                          bit-exact target, before / 255 and normalisation)
     ref.obs_img.f32                       [1, 3(k+1), H, W] network input
     ref.goal_img.f32                      [N, 3(k+2), H, W] (observation channels + goal j)
     ref.obs_encoding.f32                  [1, E]
@@ -90,7 +93,24 @@ def crop_record(rgb: np.ndarray, method: str) -> Dict:
 def write_f32(path: str, array: np.ndarray) -> Dict:
     arr = np.ascontiguousarray(array, dtype="<f4")
     arr.tofile(path)
-    return {"file": os.path.basename(path), "shape": [int(s) for s in arr.shape]}
+    return {"file": os.path.basename(path), "dtype": "float32",
+            "shape": [int(s) for s in arr.shape]}
+
+
+def write_u8(path: str, array: np.ndarray) -> Dict:
+    arr = np.ascontiguousarray(array, dtype=np.uint8)
+    arr.tofile(path)
+    return {"file": os.path.basename(path), "dtype": "uint8", "shape": [int(s) for s in arr.shape]}
+
+
+def resized_u8(rgb: np.ndarray, image_size: Sequence[int]) -> np.ndarray:
+    """The 4:3 crop resized by Pillow (uint8 RGB [H, W, 3]): the bicubic port's exact target."""
+    from PIL import Image
+    cw, ch = gnm_preprocess.crop_box_4_3(rgb.shape[1], rgb.shape[0])
+    crop = np.ascontiguousarray(gnm_preprocess.center_crop(rgb, cw, ch))
+    out = Image.fromarray(crop, "RGB").resize((int(image_size[0]), int(image_size[1])),
+                                              Image.BICUBIC)
+    return np.asarray(out)
 
 
 def floats(values) -> List:
@@ -119,7 +139,7 @@ def compute(args) -> Dict:
                              f"{meta[key]}: not the checkpoint this bundle came from")
     model = loaded.model
 
-    frames, records, spec_err = [], [], 0.0
+    frames, resized, records, spec_err = [], [], [], 0.0
     for role, paths in (("context", args.context), ("goal", args.goal)):
         for i, path in enumerate(paths):
             try:
@@ -130,6 +150,8 @@ def compute(args) -> Dict:
             spec = gnm_preprocess.preprocess_frame_spec(rgb, image_size, method)
             spec_err = max(spec_err, float(np.abs(frame - spec).max()))
             frames.append((role, i, frame))
+            if method == gnm_preprocess.CROP_4_3_BICUBIC:
+                resized.append((role, i, resized_u8(rgb, image_size)))
             records.append({"role": role, "index": i, "image": path, **crop_record(rgb, method)})
     if spec_err > 1e-6:
         raise RuntimeError(f"NumPy preprocessing spec differs from Pillow/torch by {spec_err:g}")
@@ -160,6 +182,8 @@ def compute(args) -> Dict:
     tensors = {}
     for role, i, frame in frames:
         tensors[f"{role}{i}"] = write_f32(f"{stem}.{role}{i}.f32", frame)
+    for role, i, img in resized:
+        tensors[f"{role}{i}_resized"] = write_u8(f"{stem}.{role}{i}.resized.u8", img)
     for key, arr in (("obs_img", obs_img), ("goal_img", goal_img), ("obs_encoding", encoding),
                      ("dist", dist_fwd), ("action_raw", action_raw), ("waypoints", waypoints)):
         tensors[key] = write_f32(f"{stem}.{key}.f32", arr)
@@ -201,7 +225,7 @@ def opencv_difference(bundle_path: str, obs_img, goal_img, dist, waypoints, enco
 
 HEADER = """\
 # Reference outputs for a GNM bundle, written by scripts/reference_outputs.py.
-# tensors: raw little-endian float32 files (C order) next to this file, with their shapes.
+# tensors: raw little-endian files (C order) next to this file, with dtype and shape.
 # results: per goal, distance and waypoints [x, y, cos, sin] after cumsum + normalisation.
 # A C++ runtime given the same images must match these within `tolerance` (absolute).
 """

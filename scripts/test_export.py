@@ -162,6 +162,15 @@ class ExportTest(unittest.TestCase):
         self.assertTrue(np.allclose(np.linalg.norm(way[:, :, 2:], axis=2), 1, atol=1e-6))
         goal_img = np.fromfile(os.path.join(base, rec["tensors"]["goal_img"]["file"]), "<f4")
         self.assertEqual(goal_img.size, 6 * 15 * 72 * 96)
+        u8 = np.fromfile(os.path.join(base, rec["tensors"]["goal1_resized"]["file"]), np.uint8)
+        self.assertEqual(rec["tensors"]["goal1_resized"]["shape"], [72, 96, 3])
+        import gnm_preprocess as P
+        frame = np.fromfile(os.path.join(base, rec["tensors"]["goal1"]["file"]), "<f4")
+        mean = np.asarray(P.IMAGENET_MEAN, np.float32)[:, None, None]
+        std = np.asarray(P.IMAGENET_STD, np.float32)[:, None, None]
+        again = (u8.reshape(72, 96, 3).transpose(2, 0, 1).astype(np.float32) / np.float32(255)
+                 - mean) / std
+        self.assertTrue(np.array_equal(again, frame.reshape(3, 72, 96)))   # bit for bit
         crops = {r["image"].split("/")[-1]: r["crop"] for r in rec["images"]}
         self.assertEqual(crops["wide_1280x720.jpg"]["left"], 160)
         self.assertEqual(crops["narrow_100x90.png"]["pad_left_top_right_bottom"],
