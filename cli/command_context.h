@@ -19,5 +19,6 @@ struct CommandContext {
 void registerRobotsCommands(CLI::App& app, CommandContext& ctx);
 void registerMapCommands(CLI::App& app, CommandContext& ctx);
 void registerPlanCommands(CLI::App& app, CommandContext& ctx);
+void registerModelCommands(CLI::App& app, CommandContext& ctx);
 
 }  // namespace gnm::cli

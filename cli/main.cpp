@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   gnm::cli::registerRobotsCommands(app, ctx);
   gnm::cli::registerMapCommands(app, ctx);
   gnm::cli::registerPlanCommands(app, ctx);
+  gnm::cli::registerModelCommands(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -8,7 +8,12 @@ target_compile_definitions(gnm_test_support INTERFACE
   GNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GNM_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
 
+# FIXTURE (optional): a CTest fixture the folder's tests need (set up by another test).
 function(gnm_test_folder FOLDER LABEL)
+  set(fixture_props "")
+  if(ARGC GREATER 2)
+    set(fixture_props FIXTURES_REQUIRED ${ARGV2})
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${FOLDER}/*_test.cpp)
   if(NOT sources)
     return()
@@ -20,10 +25,18 @@ function(gnm_test_folder FOLDER LABEL)
   if(LABEL STREQUAL "e2e")
     add_dependencies(${target} gnm)
   endif()
-  gtest_discover_tests(${target} PROPERTIES LABELS ${LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${target} PROPERTIES LABELS ${LABEL} ${fixture_props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(room core robots mapping policy)
+# The GNM runtime's parity tests read models and PyTorch answers that Python makes once per run.
+set(GNM_MODEL_FIXTURES ${CMAKE_BINARY_DIR}/test-tmp/gnm_fixtures)
+add_test(NAME gnm_model_fixtures
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/policy/make_fixtures.sh ${GNM_PYTHON} ${GNM_MODEL_FIXTURES})
+set_tests_properties(gnm_model_fixtures PROPERTIES FIXTURES_SETUP gnm_model LABELS unit TIMEOUT 600)
+target_compile_definitions(gnm_test_support INTERFACE GNM_MODEL_FIXTURES="${GNM_MODEL_FIXTURES}")
+
+foreach(room core robots mapping)
   gnm_test_folder(${room} unit)
 endforeach()
-gnm_test_folder(e2e e2e)
+gnm_test_folder(policy unit gnm_model)
+gnm_test_folder(e2e e2e gnm_model)
