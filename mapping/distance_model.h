@@ -16,10 +16,15 @@ class DistanceModel {
 
   // How many frames a context holds (the model's context_size + 1), oldest first.
   virtual int contextLength() const = 0;
-  // One distance per goal; `context` has contextLength() BGR images, `goals` any number.
+  // One distance per goal, in order; `context` has contextLength() BGR images (oldest first,
+  // the observation last), `goals` any number. Distances are the model's regression output and
+  // may be slightly negative; the map clamps them to 0 where it stores them.
   virtual std::vector<float> distances(const std::vector<cv::Mat>& context,
                                        const std::vector<cv::Mat>& goals) = 0;
-  // A compact description of a single image for cheap candidate search (cosine similarity).
+  // A compact description of an observation context (the same contextLength() images as for
+  // distances()) for cheap candidate search by cosine similarity; every call returns the same
+  // length. An empty vector means the model has none: the linker then proposes odometry
+  // neighbours only and relocalisation scores every node.
   virtual std::vector<float> embedding(const std::vector<cv::Mat>& context) = 0;
   // Identifies the model in the map's edge records.
   virtual std::string name() const = 0;

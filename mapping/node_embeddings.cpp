@@ -84,6 +84,7 @@ std::map<NodeId, std::vector<NodeId>> NodeEmbeddings::allNearest(std::size_t k) 
   if (embeddings_.empty() || k == 0) return out;
   const int n = static_cast<int>(embeddings_.size());
   const int dim = static_cast<int>(embeddings_.begin()->second.size());
+  if (dim == 0) return out;  // a model without embeddings proposes nothing here
   std::vector<NodeId> ids;
   cv::Mat m(n, dim, CV_32F);
   int row = 0;

@@ -76,4 +76,10 @@ class FakeDistanceModel : public DistanceModel {
   std::size_t calls = 0, pairs = 0, embedding_calls = 0, bad_contexts = 0, max_batch = 0;
 };
 
+// The same places, from a model that offers no embeddings.
+class NoEmbeddingModel : public FakeDistanceModel {
+ public:
+  std::vector<float> embedding(const std::vector<cv::Mat>&) override { return {}; }
+};
+
 }  // namespace gnm::test

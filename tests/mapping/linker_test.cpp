@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mapping/localizer.h"
 #include "tests/mapping/map_fixtures.h"
 
 namespace gnm::test {
@@ -76,6 +77,25 @@ TEST(Linker, NodesWithoutOdometryUseCaptureOrderNeighbours) {
   Linker(model, f.images, opt).link(f.map, emb);
   EXPECT_TRUE(f.map.hasEdge(a[0], a[2]));  // two ahead: 2 steps
   EXPECT_FALSE(f.map.hasEdge(a[0], a[3]));
+}
+
+}  // namespace
+}  // namespace gnm::test
+
+namespace gnm::test {
+namespace {
+
+TEST(Linker, AModelWithoutEmbeddingsFallsBackToOdometryNeighbours) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 8));
+  NoEmbeddingModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  LinkerOptions opt;
+  opt.threshold = 2.5;
+  opt.odometry_radius = 2.5;
+  const LinkReport r = Linker(model, f.images, opt).link(f.map, emb);
+  EXPECT_TRUE(f.map.hasEdge(a[0], a[2]));
+  EXPECT_GT(r.added.size(), 0u);
 }
 
 }  // namespace

@@ -144,5 +144,18 @@ TEST(Localizer, LocalisesAGoalImageAtTheNodeBeforeIt) {
   EXPECT_EQ(loc.localizeImage(placeImage({30, 8, 1})).node, b[4]);
 }
 
+TEST(Localizer, AModelWithoutEmbeddingsRelocalisesByScoringEveryNode) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 12));
+  NoEmbeddingModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  Localizer loc(f.map, f.images, model, emb);
+  std::vector<cv::Mat> ctx(3, placeImage({7, 0, 0}));
+  const auto r = loc.update(ctx);
+  EXPECT_TRUE(r.relocalised);
+  EXPECT_EQ(r.node, a[7]);
+  EXPECT_EQ(r.scores.size(), 12u);
+}
+
 }  // namespace
 }  // namespace gnm::test
