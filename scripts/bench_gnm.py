@@ -14,8 +14,10 @@ the cores: benchmark on an otherwise idle machine. Milliseconds per call:
   torch shared    encode_observation(obs[1]) + predict_from_encoding for N goals
   opencv pairs    obs graph at N + goal graph at N
   opencv shared   obs graph at 1 + goal graph at N (the runtime's localisation query)
-as median / min over --repeats calls after two warm-up calls; then OpenCV with N alternating
-between two sizes (a window that changes size between steps) and each process's peak RSS.
+as wall-clock median / min and process-CPU median over --repeats calls after two warm-up
+calls (CPU time barely depends on other load; at --threads 1 it is the contention-free
+latency); then OpenCV with N alternating between two sizes (a window that changes size between
+steps) and each process's peak RSS.
 """
 
 import argparse
@@ -33,17 +35,30 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def timed(fn, repeats: int):
+    """[median wall ms, min wall ms, median process-CPU ms] per call after two warm-ups.
+
+    The CPU time (all threads together) hardly depends on other load; with --threads 1 it is
+    the contention-free latency."""
     fn()
     fn()
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
         times.append((time.perf_counter() - t0) * 1000.0)
-    return [float(np.median(times)), float(np.min(times))]
+        cpu.append((time.process_time() - c0) * 1000.0)
+    return [float(np.median(times)), float(np.min(times)), float(np.median(cpu))]
 
 
 def peak_rss_mib() -> float:
+    """This process's peak RSS (VmHWM; ru_maxrss would carry the parent's over exec)."""
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
@@ -174,16 +189,19 @@ def main(argv=None) -> int:
             args.checkpoint, args.bundle = prepare_random(tmp, args.threads)
         t = child("torch", args, batches)
         c = child("opencv", args, batches)
+    load = os.getloadavg()[0]
     print(f"{args.threads} threads; torch {t['torch_version']}, OpenCV {c['opencv_version']}; "
-          "median / min ms per call")
-    print(f"{'batch':>5}  {'torch pairs':>15}  {'torch shared':>15}  {'opencv pairs':>15}  "
-          f"{'opencv shared':>15}")
+          f"load average {load:.2f} on {os.cpu_count()} CPUs; ms per call: "
+          "wall median / wall min / CPU median")
+    print(f"{'batch':>5}  {'torch pairs':>22}  {'torch shared':>22}  {'opencv pairs':>22}  "
+          f"{'opencv shared':>22}")
     for n in batches:
         cells = [t[f"pairs_{n}"], t[f"shared_{n}"], c[f"pairs_{n}"], c[f"shared_{n}"]]
-        print(f"{n:>5}  " + "  ".join(f"{m:6.1f} / {lo:6.1f}" for m, lo in cells))
+        print(f"{n:>5}  " + "  ".join(f"{m:6.1f} /{lo:6.1f} /{cp:6.1f}" for m, lo, cp in cells))
     if "alternating" in c:
         a = c["alternating"]
-        print(f"opencv shared, N alternating {a[0]}/{a[1]}: {a[2]:.1f} / {a[3]:.1f} ms")
+        print(f"opencv shared, N alternating {a[0]}/{a[1]}: {a[2]:.1f} / {a[3]:.1f} / "
+              f"{a[4]:.1f} ms")
     print(f"peak RSS: torch process {t['peak_rss_mib']:.0f} MiB, OpenCV process "
           f"{c['peak_rss_mib']:.0f} MiB")
     return 0
