@@ -100,10 +100,6 @@ PREPROCESS_NOTES = {
 }
 
 
-class ExportError(Exception):
-    """Bad input: exit 2 with this one-line message."""
-
-
 class ParityError(Exception):
     """OpenCV disagrees with PyTorch: exit 1."""
 
@@ -502,7 +498,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         + f" (batches 1 and {PARITY_BATCH}, shared observation)")
     if not worst <= args.tolerance:
         print(f"export_gnm: error: max abs error {worst:.3g} exceeds the tolerance "
-              f"{args.tolerance:g}; nothing written", file=sys.stderr)
+              f"{args.tolerance:g}; nothing written (float32 rounding grows with the size of "
+              f"a network's activations: judge the figures above, then --tolerance)",
+              file=sys.stderr)
         return 1
     meta = build_metadata(name, loaded, args, image_size, preprocess, note, obs_onnx,
                           goal_onnx, errors)
