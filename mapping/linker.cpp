@@ -1,6 +1,7 @@
 #include "mapping/linker.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -31,47 +32,51 @@ Linker::Linker(DistanceModel& model, NodeImages& images, LinkerOptions options)
 
 std::vector<std::pair<NodeId, NodeId>> Linker::candidates(const TopoMap& map,
                                                           NodeEmbeddings& embeddings) {
+  // Position of every node in its traversal's capture order.
+  std::unordered_map<NodeId, std::pair<int, long>> position;
+  for (int t : map.traversals()) {
+    const std::vector<NodeId> order = map.traversalNodes(t);
+    for (std::size_t i = 0; i < order.size(); ++i) position[order[i]] = {t, static_cast<long>(i)};
+  }
+  auto chained = [&](NodeId a, NodeId b) {
+    const auto& pa = position.at(a);
+    const auto& pb = position.at(b);
+    return pa.first == pb.first && std::abs(pa.second - pb.second) < options_.min_order_gap;
+  };
   std::set<std::pair<NodeId, NodeId>> pairs;
   auto add = [&](NodeId a, NodeId b) {
-    if (a == b) return;
+    if (a == b || chained(a, b)) return;
     pairs.insert({std::min(a, b), std::max(a, b)});
   };
   // 1. Observation similarity over the whole map.
   if (options_.top_k > 0) {
-    for (const auto& [id, near] : embeddings.allNearest(options_.top_k))
+    for (const auto& [id, near] : embeddings.allNearest(options_.top_k, chained))
       for (NodeId other : near) add(id, other);
   }
-  // 2. Odometry neighbourhood within each traversal (a grid of radius-sized cells), or the
-  //    capture-order neighbourhood where a node has no odometry.
+  // 2. Odometry neighbourhood within each traversal (a grid of radius-sized cells); odometry of
+  //    different traversals is in different frames, so never across.
   const double r = options_.odometry_radius;
-  for (int t : map.traversals()) {
-    const std::vector<NodeId> order = map.traversalNodes(t);
-    std::unordered_map<CellKey, std::vector<NodeId>, CellHash> grid;
-    if (r > 0) {
+  if (r > 0) {
+    for (int t : map.traversals()) {
+      const std::vector<NodeId> order = map.traversalNodes(t);
+      std::unordered_map<CellKey, std::vector<NodeId>, CellHash> grid;
+      auto cellOf = [r](const Pose2& p) {
+        return CellKey{static_cast<long long>(std::floor(p.x() / r)),
+                       static_cast<long long>(std::floor(p.y() / r))};
+      };
+      for (NodeId id : order)
+        if (const auto& odo = map.node(id).odometry) grid[cellOf(*odo)].push_back(id);
       for (NodeId id : order) {
         const auto& odo = map.node(id).odometry;
         if (!odo) continue;
-        grid[{static_cast<long long>(std::floor(odo->x() / r)),
-              static_cast<long long>(std::floor(odo->y() / r))}]
-            .push_back(id);
-      }
-    }
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      const MapNode& n = map.node(order[i]);
-      if (n.odometry && r > 0) {
-        const long long cx = static_cast<long long>(std::floor(n.odometry->x() / r));
-        const long long cy = static_cast<long long>(std::floor(n.odometry->y() / r));
+        const CellKey c = cellOf(*odo);
         for (long long dx = -1; dx <= 1; ++dx)
           for (long long dy = -1; dy <= 1; ++dy) {
-            const auto it = grid.find({cx + dx, cy + dy});
+            const auto it = grid.find({c.x + dx, c.y + dy});
             if (it == grid.end()) continue;
             for (NodeId other : it->second)
-              if (other > n.id && n.odometry->distanceTo(*map.node(other).odometry) <= r)
-                add(n.id, other);
+              if (other > id && odo->distanceTo(*map.node(other).odometry) <= r) add(id, other);
           }
-      } else if (!n.odometry) {
-        for (int k = 1; k <= options_.order_window && i + k < order.size(); ++k)
-          add(order[i], order[i + k]);
       }
     }
   }

@@ -22,9 +22,9 @@ struct LinkerOptions {
   // Candidates by odometry, within a traversal only (odometry drifts between traversals):
   // nodes closer than this many metres.
   double odometry_radius = 2.0;
-  // For nodes without odometry (imported topomaps): this many neighbours each side in the
-  // traversal's capture order.
-  int order_window = 2;
+  // Pairs of one traversal fewer than this many nodes apart in capture order are left to the
+  // temporal chain (which already joins them) and never proposed, so candidates go to revisits.
+  int min_order_gap = 4;
   // The most goal images scored in one DistanceModel::distances() call.
   std::size_t batch = 32;
 };
@@ -40,7 +40,8 @@ struct LinkReport {
 // Adds directed "linked" edges between nodes of the same or different traversals where the
 // model predicts a short temporal distance. Scaling: candidates are chosen cheaply first (top-k
 // embedding cosine similarity over the whole map, plus the odometry neighbourhood within a
-// traversal), then each direction of each candidate pair is scored by the model, batched as one
+// traversal; both skip pairs the temporal chain already joins closely), then each direction of
+// each candidate pair is scored by the model, batched as one
 // distances() call per "from" node (its context, see nodeContext()) and up to `batch` goals.
 // Pairs already joined in a direction are not rescored in that direction.
 class Linker {

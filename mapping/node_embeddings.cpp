@@ -79,7 +79,8 @@ std::vector<std::pair<NodeId, float>> NodeEmbeddings::nearest(
   return scored;
 }
 
-std::map<NodeId, std::vector<NodeId>> NodeEmbeddings::allNearest(std::size_t k) const {
+std::map<NodeId, std::vector<NodeId>> NodeEmbeddings::allNearest(
+    std::size_t k, const std::function<bool(NodeId, NodeId)>& skip) const {
   std::map<NodeId, std::vector<NodeId>> out;
   if (embeddings_.empty() || k == 0) return out;
   const int n = static_cast<int>(embeddings_.size());
@@ -98,7 +99,8 @@ std::map<NodeId, std::vector<NodeId>> NodeEmbeddings::allNearest(std::size_t k) 
     ids.push_back(id);
   }
   const std::size_t keep = std::min<std::size_t>(k, n - 1);
-  std::vector<int> order(n);
+  std::vector<std::pair<float, int>> order;
+  order.reserve(n);
   for (int start = 0; start < n; start += kBlockRows) {
     const int rows = std::min(kBlockRows, n - start);
     cv::Mat sim;
@@ -106,12 +108,13 @@ std::map<NodeId, std::vector<NodeId>> NodeEmbeddings::allNearest(std::size_t k) 
     for (int r = 0; r < rows; ++r) {
       const float* s = sim.ptr<float>(r);
       const int self = start + r;
-      for (int i = 0; i < n; ++i) order[i] = i;
-      std::partial_sort(order.begin(), order.begin() + std::min<int>(n, keep + 1), order.end(),
-                        [&](int a, int b) { return s[a] > s[b] || (s[a] == s[b] && a < b); });
+      order.clear();
+      for (int i = 0; i < n; ++i)
+        if (i != self && !(skip && skip(ids[self], ids[i]))) order.emplace_back(-s[i], i);
+      const std::size_t take = std::min(keep, order.size());
+      std::partial_sort(order.begin(), order.begin() + take, order.end());
       std::vector<NodeId>& list = out[ids[self]];
-      for (int i = 0; i < n && list.size() < keep; ++i)
-        if (order[i] != self) list.push_back(ids[order[i]]);
+      for (std::size_t i = 0; i < take; ++i) list.push_back(ids[order[i].second]);
     }
   }
   return out;

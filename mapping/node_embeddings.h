@@ -33,8 +33,10 @@ class NodeEmbeddings {
   std::vector<std::pair<NodeId, float>> nearest(const std::vector<float>& query, std::size_t k,
                                                 const std::function<bool(NodeId)>& skip = {}) const;
 
-  // For every computed node, its k most similar other nodes (cosine, highest first).
-  std::map<NodeId, std::vector<NodeId>> allNearest(std::size_t k) const;
+  // For every computed node, its k most similar other nodes (cosine, highest first), passing
+  // over pairs for which `skip(a, b)` says true.
+  std::map<NodeId, std::vector<NodeId>> allNearest(
+      std::size_t k, const std::function<bool(NodeId, NodeId)>& skip = {}) const;
 
   static float cosine(const std::vector<float>& a, const std::vector<float>& b);
 

@@ -34,6 +34,14 @@ PruneReport Pruner::prune(TopoMap& map, const Progress& progress) {
     const std::vector<const MapEdge*> in = map.inEdges(v);
     const std::vector<const MapEdge*> out = map.outEdges(v);
     if (in.empty() || out.empty()) continue;
+    if (!map.node(v).name.empty()) {
+      report.kept_named.push_back(v);
+      continue;
+    }
+    if (in.size() * out.size() > options_.max_pairs) {
+      ++report.kept_junctions;
+      continue;
+    }
     // Score every predecessor -> successor pair through v.
     struct Bypass {
       NodeId from, to;
@@ -70,10 +78,6 @@ PruneReport Pruner::prune(TopoMap& map, const Progress& progress) {
       if (!redundant) break;
     }
     if (!redundant || bypasses.empty()) continue;
-    if (!map.node(v).name.empty()) {
-      report.kept_named.push_back(v);
-      continue;
-    }
     map.removeNode(v);
     report.removed.push_back(v);
     for (const Bypass& b : bypasses) {

@@ -64,19 +64,50 @@ TEST(Linker, CandidatesComeFromEmbeddingsAndOdometryNotAllPairs) {
   EXPECT_EQ(r.scored, model.pairs);
 }
 
-TEST(Linker, NodesWithoutOdometryUseCaptureOrderNeighbours) {
+// A loop that drives the same stretch eastward twice: y = 0 from x = 0 to 7, round the block,
+// then y = 0 again.
+std::vector<Place> loopTwice() {
+  std::vector<Place> p = eastward(0, 0, 8);
+  for (int y = 1; y <= 4; ++y) p.push_back({7, y, 1});
+  for (int x = 6; x >= 0; --x) p.push_back({x, 4, 2});
+  for (int y = 3; y >= 1; --y) p.push_back({0, y, 3});
+  for (const Place& q : eastward(0, 0, 8)) p.push_back(q);
+  return p;
+}
+
+TEST(Linker, ClosesLoopsWithinATraversalButLeavesTheChainToItself) {
   FakeMap f;
-  const auto a = f.addTraversal(eastward(0, 0, 6));
+  const auto a = f.addTraversal(loopTwice());  // a[0..7] first pass, a[22..29] second
+  FakeDistanceModel model;
+  NodeEmbeddings emb(model, f.map, f.images);
+  LinkerOptions opt;
+  opt.threshold = 1.5;
+  opt.odometry_radius = 1.5;
+  Linker linker(model, f.images, opt);
+  emb.computeAll();
+  for (const auto& [x, y] : linker.candidates(f.map, emb)) {
+    const auto order = f.map.traversalNodes(0);
+    const long gap = std::abs(std::find(order.begin(), order.end(), x) -
+                              std::find(order.begin(), order.end(), y));
+    EXPECT_GE(gap, opt.min_order_gap) << x << " " << y;
+  }
+  linker.link(f.map, emb);
+  EXPECT_TRUE(f.map.hasEdge(a[2], a[25]));  // first pass x = 2 -> second pass x = 3
+  EXPECT_TRUE(f.map.hasEdge(a[24], a[3]));  // second pass x = 2 -> first pass x = 3
+  EXPECT_FALSE(f.map.hasEdge(a[2], a[4]));  // the chain's business
+}
+
+TEST(Linker, NodesWithoutOdometryAreLinkedByObservationSimilarity) {
+  FakeMap f;
+  const auto a = f.addTraversal(loopTwice());
   for (NodeId id : a) f.map.setOdometry(id, std::nullopt);
   FakeDistanceModel model;
   NodeEmbeddings emb(model, f.map, f.images);
   LinkerOptions opt;
-  opt.top_k = 0;
-  opt.order_window = 2;
-  opt.threshold = 2.5;
+  opt.threshold = 1.5;
   Linker(model, f.images, opt).link(f.map, emb);
-  EXPECT_TRUE(f.map.hasEdge(a[0], a[2]));  // two ahead: 2 steps
-  EXPECT_FALSE(f.map.hasEdge(a[0], a[3]));
+  EXPECT_TRUE(f.map.hasEdge(a[2], a[25]));
+  EXPECT_TRUE(f.map.hasEdge(a[24], a[3]));
 }
 
 }  // namespace
@@ -87,14 +118,14 @@ namespace {
 
 TEST(Linker, AModelWithoutEmbeddingsFallsBackToOdometryNeighbours) {
   FakeMap f;
-  const auto a = f.addTraversal(eastward(0, 0, 8));
+  const auto a = f.addTraversal(loopTwice());
   NoEmbeddingModel model;
   NodeEmbeddings emb(model, f.map, f.images);
   LinkerOptions opt;
-  opt.threshold = 2.5;
-  opt.odometry_radius = 2.5;
+  opt.threshold = 1.5;
+  opt.odometry_radius = 1.5;
   const LinkReport r = Linker(model, f.images, opt).link(f.map, emb);
-  EXPECT_TRUE(f.map.hasEdge(a[0], a[2]));
+  EXPECT_TRUE(f.map.hasEdge(a[2], a[25]));
   EXPECT_GT(r.added.size(), 0u);
 }
 

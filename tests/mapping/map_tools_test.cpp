@@ -231,9 +231,11 @@ TEST_F(EditorTest, PrunesAndLinksWithAModel) {
   EXPECT_EQ(ed.map().nodeCount(), 4u);
   ed.execute("undo");
   EXPECT_EQ(ed.map().nodeCount(), 8u);
-  ed.execute("link 2.5");
-  EXPECT_TRUE(ed.map().hasEdge(0, 2));
-  EXPECT_EQ(ed.map().edge(0, 2).kind, EdgeKind::kLinked);
+  // One chain: only pairs at least min_order_gap (4) apart are candidates; 0 -> 4 is 4 steps.
+  ed.execute("link 4.5");
+  ASSERT_TRUE(ed.map().hasEdge(0, 4));
+  EXPECT_EQ(ed.map().edge(0, 4).kind, EdgeKind::kLinked);
+  EXPECT_FALSE(ed.map().hasEdge(0, 2));
 }
 
 TEST_F(EditorTest, CompletesCommandsNamesAndWords) {

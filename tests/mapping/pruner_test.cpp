@@ -80,5 +80,21 @@ TEST(Pruner, KeepsJunctionsReachableAndTheGraphConnected) {
   }
 }
 
+TEST(Pruner, KeepsJunctionsWithoutScoringThem) {
+  FakeMap f;
+  const auto hub = f.addTraversal(eastward(10, 0, 3));  // hub[1] is the junction
+  for (int i = 0; i < 5; ++i) {
+    const auto spoke = f.addTraversal(eastward(0, 2 + i, 2));
+    f.map.addEdge({spoke[0], hub[1], 1.0, EdgeKind::kLinked, "fake"});
+    f.map.addEdge({hub[1], spoke[1], 1.0, EdgeKind::kLinked, "fake"});
+  }
+  FakeDistanceModel model;
+  PrunerOptions opt{100.0};
+  opt.max_pairs = 16;  // hub[1] has 6 x 6 pairs
+  const PruneReport r = Pruner(model, f.images, opt).prune(f.map);
+  EXPECT_TRUE(f.map.hasNode(hub[1]));
+  EXPECT_EQ(r.kept_junctions, 1u);
+}
+
 }  // namespace
 }  // namespace gnm::test
