@@ -1,8 +1,8 @@
-// gnm map ...: info, check, show, import, export, edit (and, with a model, prune and link; with
-// a robot, record).
+// gnm map ...: info, check, show, import, export, edit, prune, link.
 #include <editline/readline.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,88 +15,156 @@
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
+#include "mapping/linker.h"
 #include "mapping/map_checker.h"
 #include "mapping/map_editor.h"
 #include "mapping/map_renderer.h"
 #include "mapping/map_store.h"
+#include "mapping/node_embeddings.h"
 #include "mapping/planner.h"
+#include "mapping/pruner.h"
 #include "mapping/topomap_folder.h"
+#include "policy/gnm_model.h"
 
 namespace gnm::cli {
 namespace {
 namespace fs = std::filesystem;
 
+// ---- shared helpers
+
+// A progress bar on stderr for work over a second, when stderr is a terminal.
+class Progress {
+public:
+  explicit Progress(std::string what)
+      : what_(std::move(what)), tty_(isatty(STDERR_FILENO)) {}
+  ~Progress() { done(); }
+  void operator()(std::size_t done, std::size_t total,
+                  const std::string &stage = "") {
+    if (!tty_ || total == 0)
+      return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(100))
+      return;
+    last_ = now;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(kWidth * done / total);
+    std::fprintf(stderr, "\r%s %s [%s%s] %zu/%zu", what_.c_str(), stage.c_str(),
+                 std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, ' ').c_str(), done, total);
+    drawn_ = true;
+  }
+  void done() {
+    if (drawn_)
+      std::fprintf(stderr, "\r\x1b[K");
+    drawn_ = false;
+  }
+
+private:
+  std::string what_;
+  bool tty_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+std::unique_ptr<GnmModel> loadModel(const std::string &path) {
+  if (path.empty())
+    throw InputError("--model: give a model bundle (NAME.yaml)");
+  return GnmModel::load(path);
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+
 // ---- gnm map info
 
-void writeInfoJson(JsonWriter& j, MapStore& store, const TopoMap& map) {
-  const MapMetadata& m = store.metadata();
-  std::map<std::string, std::size_t> kinds{{"temporal", 0}, {"linked", 0}, {"manual", 0}};
-  for (const auto& [key, e] : map.edges()) ++kinds[toString(e.kind)];
+void writeInfoJson(JsonWriter &j, MapStore &store, const TopoMap &map) {
+  const MapMetadata &m = store.metadata();
+  std::map<std::string, std::size_t> kinds{
+      {"temporal", 0}, {"linked", 0}, {"manual", 0}};
+  for (const auto &[key, e] : map.edges())
+    ++kinds[toString(e.kind)];
   std::size_t named = 0;
-  for (const auto& [id, n] : map.nodes()) named += n.name.empty() ? 0 : 1;
-  j.beginObject().field("map", store.dir().string()).field("format_version", m.format_version);
+  for (const auto &[id, n] : map.nodes())
+    named += n.name.empty() ? 0 : 1;
+  j.beginObject()
+      .field("map", store.dir().string())
+      .field("format_version", m.format_version);
   j.field("robot", m.robot).field("model", m.model).field("created", m.created);
   j.field("gnm_version", m.gnm_version).field("locked", m.locked);
   j.field("nodes", static_cast<long long>(map.nodeCount()));
   j.field("named", static_cast<long long>(named));
   j.field("edges", static_cast<long long>(map.edgeCount()));
   j.key("edge_kinds").beginObject();
-  for (const auto& [k, v] : kinds) j.field(k, static_cast<long long>(v));
+  for (const auto &[k, v] : kinds)
+    j.field(k, static_cast<long long>(v));
   j.endObject();
   j.field("components", static_cast<long long>(map.components().size()));
   j.key("traversals").beginArray();
   std::map<int, TraversalInfo> info;
-  for (const auto& t : store.traversals()) info[t.id] = t;
+  for (const auto &t : store.traversals())
+    info[t.id] = t;
   for (int t : map.traversals()) {
     const auto nodes = map.traversalNodes(t);
-    j.beginObject().field("id", t).field("nodes", static_cast<long long>(nodes.size()));
+    j.beginObject().field("id", t).field("nodes",
+                                         static_cast<long long>(nodes.size()));
     j.field("robot", info[t].robot)
         .field("started", info[t].started)
         .field("source", info[t].source);
-    j.field("duration", map.node(nodes.back()).time - map.node(nodes.front()).time);
+    j.field("duration",
+            map.node(nodes.back()).time - map.node(nodes.front()).time);
     j.endObject();
   }
   j.endArray().endObject();
 }
 
-void printInfo(std::ostream& out, MapStore& store, const TopoMap& map) {
-  const MapMetadata& m = store.metadata();
+void printInfo(std::ostream &out, MapStore &store, const TopoMap &map) {
+  const MapMetadata &m = store.metadata();
   std::map<EdgeKind, std::size_t> kinds;
-  for (const auto& [key, e] : map.edges()) ++kinds[e.kind];
+  for (const auto &[key, e] : map.edges())
+    ++kinds[e.kind];
   std::size_t named = 0;
-  for (const auto& [id, n] : map.nodes()) named += n.name.empty() ? 0 : 1;
+  for (const auto &[id, n] : map.nodes())
+    named += n.name.empty() ? 0 : 1;
   out << store.dir().string() << "\n"
-      << "  format      " << m.format_version << " (gnm " << m.gnm_version << ")\n"
+      << "  format      " << m.format_version << " (gnm " << m.gnm_version
+      << ")\n"
       << "  created     " << m.created << "\n"
       << "  robot       " << (m.robot.empty() ? "-" : m.robot) << "\n"
       << "  model       " << (m.model.empty() ? "-" : m.model) << "\n"
       << "  nodes       " << map.nodeCount() << " (" << named << " named)\n"
-      << "  edges       " << map.edgeCount() << " (" << kinds[EdgeKind::kTemporal] << " temporal, "
-      << kinds[EdgeKind::kLinked] << " linked, " << kinds[EdgeKind::kManual] << " manual)\n"
+      << "  edges       " << map.edgeCount() << " ("
+      << kinds[EdgeKind::kTemporal] << " temporal, " << kinds[EdgeKind::kLinked]
+      << " linked, " << kinds[EdgeKind::kManual] << " manual)\n"
       << "  components  " << map.components().size() << "\n";
-  if (m.locked) out << "  locked      yes (`gnm map edit MAP -c unlock`)\n";
+  if (m.locked)
+    out << "  locked      yes (`gnm map edit MAP -c unlock`)\n";
   std::map<int, TraversalInfo> info;
-  for (const auto& t : store.traversals()) info[t.id] = t;
+  for (const auto &t : store.traversals())
+    info[t.id] = t;
   for (int t : map.traversals()) {
     const auto nodes = map.traversalNodes(t);
-    out << "  traversal " << t << ": " << nodes.size() << " nodes over " << std::fixed
-        << std::setprecision(1) << map.node(nodes.back()).time - map.node(nodes.front()).time
-        << " s, " << (info[t].robot.empty() ? "-" : info[t].robot) << ", " << info[t].source << " "
-        << info[t].started << "\n";
+    out << "  traversal " << t << ": " << nodes.size() << " nodes over "
+        << std::fixed << std::setprecision(1)
+        << map.node(nodes.back()).time - map.node(nodes.front()).time << " s, "
+        << (info[t].robot.empty() ? "-" : info[t].robot) << ", "
+        << info[t].source << " " << info[t].started << "\n";
   }
 }
 
 // ---- gnm map edit: the interactive shell
 
-MapEditor* g_completion_editor = nullptr;
+MapEditor *g_completion_editor = nullptr;
 std::vector<std::string> g_completions;
 
-char* completionGenerator(const char* /*text*/, int state) {
-  if (state < 0 || static_cast<std::size_t>(state) >= g_completions.size()) return nullptr;
+char *completionGenerator(const char * /*text*/, int state) {
+  if (state < 0 || static_cast<std::size_t>(state) >= g_completions.size())
+    return nullptr;
   return strdup(g_completions[state].c_str());
 }
 
-char** completeLine(const char* text, int start, int end) {
+char **completeLine(const char *text, int start, int end) {
   g_completions.clear();
   if (g_completion_editor) {
     const std::string line(rl_line_buffer, rl_line_buffer + end);
@@ -109,27 +177,31 @@ char** completeLine(const char* text, int start, int end) {
 }
 
 std::string historyFile() {
-  const char* home = std::getenv("HOME");
+  const char *home = std::getenv("HOME");
   return home ? std::string(home) + "/.gnm_map_history" : std::string();
 }
 
-int runInteractive(MapEditor& editor, const std::string& map_name) {
+int runInteractive(MapEditor &editor, const std::string &map_name) {
   g_completion_editor = &editor;
   rl_readline_name = "gnm";
   rl_attempted_completion_function = completeLine;
   using_history();
   stifle_history(1000);
   const std::string hist = historyFile();
-  if (!hist.empty()) read_history(hist.c_str());
-  std::cout << "gnm map edit " << map_name << ": `help` lists the commands, Tab completes\n";
+  if (!hist.empty())
+    read_history(hist.c_str());
+  std::cout << "gnm map edit " << map_name
+            << ": `help` lists the commands, Tab completes\n";
   bool warned_eof = false;
   bool running = true;
   while (running) {
-    const std::string prompt = std::string("map") + (editor.dirty() ? "*" : "") + "> ";
-    char* raw = readline(prompt.c_str());
+    const std::string prompt =
+        std::string("map") + (editor.dirty() ? "*" : "") + "> ";
+    char *raw = readline(prompt.c_str());
     if (!raw) {
       if (editor.dirty() && !warned_eof) {
-        std::cout << "\nunsaved changes: `save`, or end again to discard them\n";
+        std::cout
+            << "\nunsaved changes: `save`, or end again to discard them\n";
         warned_eof = true;
         continue;
       }
@@ -139,36 +211,39 @@ int runInteractive(MapEditor& editor, const std::string& map_name) {
     warned_eof = false;
     const std::string line(raw);
     std::free(raw);
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    if (line.find_first_not_of(" \t") == std::string::npos)
+      continue;
     add_history(line.c_str());
     try {
       running = editor.execute(line);
-    } catch (const InputError& e) {
+    } catch (const InputError &e) {
       std::cout << "error: " << e.what() << "\n";
-    } catch (const std::exception& e) {
+    } catch (const std::exception &e) {
       std::cout << "failed: " << e.what() << "\n";
     }
   }
-  if (!hist.empty()) write_history(hist.c_str());
+  if (!hist.empty())
+    write_history(hist.c_str());
   g_completion_editor = nullptr;
   return 0;
 }
 
 // A map directory argument: the path as given, checked to exist.
-CLI::Option* addMapArg(CLI::App* cmd, std::string& target) {
+CLI::Option *addMapArg(CLI::App *cmd, std::string &target) {
   return cmd->add_option("map", target, "The map directory")->required();
 }
 
-}  // namespace
+} // namespace
 
-void registerMapCommands(CLI::App& app, CommandContext& ctx) {
-  auto* map =
-      app.add_subcommand("map", "Record, inspect, edit, prune, link and check topological maps");
+void registerMapCommands(CLI::App &app, CommandContext &ctx) {
+  auto *map = app.add_subcommand(
+      "map", "Inspect, edit, prune, link and check topological maps");
   map->require_subcommand(1);
 
   // gnm map info
   {
-    auto* cmd = map->add_subcommand("info", "Metadata, counts and traversals of a map");
+    auto *cmd =
+        map->add_subcommand("info", "Metadata, counts and traversals of a map");
     auto dir = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
@@ -191,20 +266,23 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
 
   // gnm map check
   {
-    auto* cmd = map->add_subcommand(
-        "check", "Check a map's database and images; exit 0 clean, 1 problems found, 2 unreadable");
+    auto *cmd =
+        map->add_subcommand("check", "Check a map's database and images; exit "
+                                     "0 clean, 1 problems found, 2 unreadable");
     auto dir = std::make_shared<std::string>();
     auto repair = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
     cmd->add_flag("--repair", *repair,
-                  "Remove dangling rows (nodes whose image is missing, edges and tags naming "
+                  "Remove dangling rows (nodes whose image is missing, edges "
+                  "and tags naming "
                   "missing nodes) and partial .tmp images; nothing else");
     cmd->add_flag("--json", *json, "Print JSON");
     cmd->callback([&ctx, dir, repair, json] {
       ctx.run = [&ctx, dir, repair, json] {
         const MapCheckReport r = checkMap(*dir, *repair);
-        if (!r.readable) throw InputError(r.problem);
+        if (!r.readable)
+          throw InputError(r.problem);
         if (*json) {
           JsonWriter j;
           j.beginObject()
@@ -216,43 +294,50 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           j.field("edges", static_cast<long long>(r.edges));
           j.field("components", static_cast<long long>(r.components));
           j.key("bad_images").beginArray();
-          for (const auto& [id, why] : r.bad_images)
+          for (const auto &[id, why] : r.bad_images)
             j.beginObject()
                 .field("node", static_cast<long long>(id))
                 .field("problem", why)
                 .endObject();
           j.endArray();
           j.key("dangling_edges").beginArray();
-          for (const auto& [a, b] : r.dangling_edges)
+          for (const auto &[a, b] : r.dangling_edges)
             j.beginArray()
                 .value(static_cast<long long>(a))
                 .value(static_cast<long long>(b))
                 .endArray();
           j.endArray();
           j.field("dangling_tags", static_cast<long long>(r.dangling_tags));
-          j.field("dangling_embeddings", static_cast<long long>(r.dangling_embeddings));
+          j.field("dangling_embeddings",
+                  static_cast<long long>(r.dangling_embeddings));
           j.key("partial_images").beginArray();
-          for (const auto& f : r.partial_images) j.value(f);
+          for (const auto &f : r.partial_images)
+            j.value(f);
           j.endArray().key("orphan_images").beginArray();
-          for (const auto& f : r.orphan_images) j.value(f);
+          for (const auto &f : r.orphan_images)
+            j.value(f);
           j.endArray();
           j.field("repaired", r.repaired)
               .field("rows_removed", static_cast<long long>(r.rows_removed));
-          j.field("files_removed", static_cast<long long>(r.files_removed)).endObject();
+          j.field("files_removed", static_cast<long long>(r.files_removed))
+              .endObject();
           ctx.out << j.str() << "\n";
         } else {
           ctx.out << *dir << ": " << r.summary() << "\n";
-          if (r.integrity != "ok") ctx.out << "  database: " << r.integrity << "\n";
-          for (const auto& [id, why] : r.bad_images)
+          if (r.integrity != "ok")
+            ctx.out << "  database: " << r.integrity << "\n";
+          for (const auto &[id, why] : r.bad_images)
             ctx.out << "  node " << id << ": " << why << "\n";
-          for (const auto& [a, b] : r.dangling_edges)
-            ctx.out << "  edge " << a << " -> " << b << ": names a node that does not exist\n";
-          for (const auto& f : r.partial_images)
+          for (const auto &[a, b] : r.dangling_edges)
+            ctx.out << "  edge " << a << " -> " << b
+                    << ": names a node that does not exist\n";
+          for (const auto &f : r.partial_images)
             ctx.out << "  " << f << ": partial write (a frame in flight)\n";
-          for (const auto& f : r.orphan_images)
+          for (const auto &f : r.orphan_images)
             ctx.out << "  " << f << ": no node refers to it (kept)\n";
           if (!r.clean() && !r.repaired)
-            ctx.out << "  `gnm map check " << *dir << " --repair` removes the dangling rows\n";
+            ctx.out << "  `gnm map check " << *dir
+                    << " --repair` removes the dangling rows\n";
         }
         if (r.repaired) {
           const MapCheckReport after = checkMap(*dir, false);
@@ -265,16 +350,20 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
 
   // gnm map show
   {
-    auto* cmd = map->add_subcommand("show", "Draw the graph with thumbnails to a PNG");
+    auto *cmd =
+        map->add_subcommand("show", "Draw the graph with thumbnails to a PNG");
     auto dir = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<MapRenderOptions>();
     addMapArg(cmd, *dir);
     cmd->add_option("--out", *out, "The PNG file to write")->required();
-    cmd->add_option("--width", opt->width, "Picture width in pixels")->capture_default_str();
-    cmd->add_option("--thumbnail", opt->thumbnail, "Thumbnail width in pixels (0: none)")
+    cmd->add_option("--width", opt->width, "Picture width in pixels")
         ->capture_default_str();
-    cmd->add_option("--thumbnails", opt->max_thumbnails, "About how many thumbnails")
+    cmd->add_option("--thumbnail", opt->thumbnail,
+                    "Thumbnail width in pixels (0: none)")
+        ->capture_default_str();
+    cmd->add_option("--thumbnails", opt->max_thumbnails,
+                    "About how many thumbnails")
         ->capture_default_str();
     cmd->callback([&ctx, dir, out, opt] {
       ctx.run = [&ctx, dir, out, opt] {
@@ -285,11 +374,13 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         bool ok = false;
         try {
           ok = cv::imwrite(*out, picture);
-        } catch (const cv::Exception&) {
+        } catch (const cv::Exception &) {
         }
-        if (!ok) throw InputError(*out + ": cannot write a PNG there");
-        ctx.out << "wrote " << *out << " (" << picture.cols << "x" << picture.rows << ", "
-                << m.nodeCount() << " nodes, " << m.edgeCount() << " edges)\n";
+        if (!ok)
+          throw InputError(*out + ": cannot write a PNG there");
+        ctx.out << "wrote " << *out << " (" << picture.cols << "x"
+                << picture.rows << ", " << m.nodeCount() << " nodes, "
+                << m.edgeCount() << " edges)\n";
         return 0;
       };
     });
@@ -297,19 +388,24 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
 
   // gnm map import
   {
-    auto* cmd = map->add_subcommand(
-        "import", "Make a map from the authors' topomap folder (0.png, 1.png, ...)");
+    auto *cmd = map->add_subcommand(
+        "import",
+        "Make a map from the authors' topomap folder (0.png, 1.png, ...)");
     auto src = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<TopomapImportOptions>();
-    cmd->add_option("--topomap", *src, "The folder of 0.png, 1.png, ...")->required();
+    cmd->add_option("--topomap", *src, "The folder of 0.png, 1.png, ...")
+        ->required();
     cmd->add_option("--out", *out, "The new map directory")->required();
-    cmd->add_option("--dt", opt->dt, "Seconds between the saved images")->capture_default_str();
-    cmd->add_option("--rate", opt->rate,
-                    "Frames per second the model's steps count in (the temporal "
-                    "edges get dt * rate steps)")
+    cmd->add_option("--dt", opt->dt, "Seconds between the saved images")
         ->capture_default_str();
-    cmd->add_option("--robot", opt->robot, "The robot that recorded it")->capture_default_str();
+    cmd->add_option(
+           "--rate", opt->rate,
+           "Frames per second the model's steps count in (the temporal "
+           "edges get dt * rate steps)")
+        ->capture_default_str();
+    cmd->add_option("--robot", opt->robot, "The robot that recorded it")
+        ->capture_default_str();
     cmd->callback([&ctx, src, out, opt] {
       ctx.run = [&ctx, src, out, opt] {
         const std::size_t n = importTopomap(*src, *out, *opt);
@@ -323,21 +419,24 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
 
   // gnm map export
   {
-    auto* cmd = map->add_subcommand(
-        "export", "Write a traversal, or a planned route, as the authors' topomap folder");
+    auto *cmd =
+        map->add_subcommand("export", "Write a traversal, or a planned route, "
+                                      "as the authors' topomap folder");
     auto dir = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto traversal = std::make_shared<int>(-1);
     auto from = std::make_shared<std::string>();
     auto to = std::make_shared<std::string>();
     addMapArg(cmd, *dir);
-    cmd->add_option("--topomap", *out, "The folder to write 0.png, 1.png, ... into (new or empty)")
+    cmd->add_option("--topomap", *out,
+                    "The folder to write 0.png, 1.png, ... into (new or empty)")
         ->required();
-    auto* t_opt =
-        cmd->add_option("--traversal", *traversal, "Which traversal (default: the only one)");
-    auto* f_opt =
-        cmd->add_option("--from", *from, "Export the planned route from this node (id or name)");
-    auto* to_opt = cmd->add_option("--to", *to, "... to this node");
+    auto *t_opt = cmd->add_option("--traversal", *traversal,
+                                  "Which traversal (default: the only one)");
+    auto *f_opt =
+        cmd->add_option("--from", *from,
+                        "Export the planned route from this node (id or name)");
+    auto *to_opt = cmd->add_option("--to", *to, "... to this node");
     f_opt->needs(to_opt);
     to_opt->needs(f_opt);
     t_opt->excludes(f_opt);
@@ -351,7 +450,8 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           const NodeId a = m.resolve(*from), b = m.resolve(*to);
           const auto path = Planner(m).plan(a, b);
           if (!path) {
-            ctx.out << "no path from " << a << " to " << b << " in " << *dir << "\n";
+            ctx.out << "no path from " << a << " to " << b << " in " << *dir
+                    << "\n";
             return 1;
           }
           nodes = path->nodes;
@@ -362,19 +462,202 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           if (t < 0) {
             if (ts.size() != 1) {
               std::string list;
-              for (int x : ts) list += (list.empty() ? "" : ", ") + std::to_string(x);
-              throw InputError(*dir + " has " + std::to_string(ts.size()) + " traversals (" + list +
-                               "); choose one with --traversal or a route with --from/--to");
+              for (int x : ts)
+                list += (list.empty() ? "" : ", ") + std::to_string(x);
+              throw InputError(
+                  *dir + " has " + std::to_string(ts.size()) + " traversals (" +
+                  list +
+                  "); choose one with --traversal or a route with --from/--to");
             }
             t = ts[0];
           }
           nodes = m.traversalNodes(t);
-          if (nodes.empty()) throw InputError(*dir + ": no traversal " + std::to_string(t));
+          if (nodes.empty())
+            throw InputError(*dir + ": no traversal " + std::to_string(t));
           what = "traversal " + std::to_string(t);
         }
         NodeImages images(store.dir());
         exportTopomap(m, images, nodes, *out);
-        ctx.out << "exported " << what << " (" << nodes.size() << " images) to " << *out << "\n";
+        ctx.out << "exported " << what << " (" << nodes.size() << " images) to "
+                << *out << "\n";
+        return 0;
+      };
+    });
+  }
+
+  // gnm map prune
+  {
+    auto *cmd =
+        map->add_subcommand("prune", "Drop nodes the model says are redundant, "
+                                     "reconnecting their neighbours");
+    auto dir = std::make_shared<std::string>();
+    auto model_path = std::make_shared<std::string>();
+    auto opt = std::make_shared<PrunerOptions>();
+    auto dry = std::make_shared<bool>(false);
+    auto json = std::make_shared<bool>(false);
+    addMapArg(cmd, *dir);
+    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")
+        ->required();
+    cmd->add_option("--threshold", opt->threshold,
+                    "A node goes when every predecessor reaches every "
+                    "successor within this many "
+                    "steps")
+        ->capture_default_str();
+    cmd->add_flag("--dry-run", *dry, "Report what would go; change nothing");
+    cmd->add_flag("--json", *json, "Print JSON");
+    cmd->callback([&ctx, dir, model_path, opt, dry, json] {
+      ctx.run = [&ctx, dir, model_path, opt, dry, json] {
+        if (!(opt->threshold > 0))
+          throw InputError("--threshold: expected a number > 0 steps");
+        MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
+        if (!*dry)
+          store.requireWritable();
+        TopoMap map = store.load();
+        const std::size_t before = map.nodeCount();
+        auto model = loadModel(*model_path);
+        NodeImages images(store.dir());
+        const auto t0 = std::chrono::steady_clock::now();
+        Progress bar("prune");
+        const PruneReport r =
+            Pruner(*model, images, *opt)
+                .prune(map, [&](std::size_t done, std::size_t total) {
+                  bar(done, total);
+                });
+        bar.done();
+        const bool save = !*dry && !r.removed.empty();
+        if (save) {
+          store.save(map);
+          store.setModel(model->name());
+        }
+        if (*json) {
+          JsonWriter j;
+          j.beginObject().field("map", *dir).field("model", model->name());
+          j.field("threshold", opt->threshold);
+          j.field("nodes_before", static_cast<long long>(before));
+          j.field("nodes_after", static_cast<long long>(map.nodeCount()));
+          j.key("removed").beginArray();
+          for (NodeId id : r.removed)
+            j.value(static_cast<long long>(id));
+          j.endArray().key("kept_named").beginArray();
+          for (NodeId id : r.kept_named)
+            j.value(static_cast<long long>(id));
+          j.endArray().field("edges_added",
+                             static_cast<long long>(r.added.size()));
+          j.field("model_calls", static_cast<long long>(r.model_calls));
+          j.field("seconds", seconds(t0)).field("saved", save).endObject();
+          ctx.out << j.str() << "\n";
+          return 0;
+        }
+        ctx.out << (*dry ? "would prune " : "pruned ") << r.removed.size()
+                << " of " << before << " nodes, " << r.added.size()
+                << " reconnecting edges (" << r.model_calls << " model calls, "
+                << std::fixed << std::setprecision(1) << seconds(t0) << " s)";
+        if (!r.kept_named.empty())
+          ctx.out << "; kept " << r.kept_named.size()
+                  << " redundant named nodes";
+        ctx.out << (save ? "; saved" : "") << "\n";
+        if (!r.removed.empty()) {
+          ctx.out << "  removed";
+          for (std::size_t i = 0; i < r.removed.size() && i < 40; ++i)
+            ctx.out << " " << r.removed[i];
+          if (r.removed.size() > 40)
+            ctx.out << " ... (" << r.removed.size() - 40 << " more)";
+          ctx.out << "\n";
+        }
+        return 0;
+      };
+    });
+  }
+
+  // gnm map link
+  {
+    auto *cmd = map->add_subcommand(
+        "link", "Add directed edges where the model predicts a short distance, "
+                "within and across traversals");
+    auto dir = std::make_shared<std::string>();
+    auto model_path = std::make_shared<std::string>();
+    auto opt = std::make_shared<LinkerOptions>();
+    auto dry = std::make_shared<bool>(false);
+    auto json = std::make_shared<bool>(false);
+    addMapArg(cmd, *dir);
+    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")
+        ->required();
+    cmd->add_option("--threshold", opt->threshold,
+                    "Link a -> b when the predicted steps are below this")
+        ->capture_default_str();
+    cmd->add_option("--top-k", opt->top_k,
+                    "Candidates per node by observation similarity (0: none)")
+        ->capture_default_str();
+    cmd->add_option("--radius", opt->odometry_radius,
+                    "Candidates within a traversal closer than this (m)")
+        ->capture_default_str();
+    cmd->add_option("--batch", opt->batch, "Goal images per model call")
+        ->capture_default_str();
+    cmd->add_flag("--dry-run", *dry,
+                  "Report what would be linked; change nothing");
+    cmd->add_flag("--json", *json, "Print JSON");
+    cmd->callback([&ctx, dir, model_path, opt, dry, json] {
+      ctx.run = [&ctx, dir, model_path, opt, dry, json] {
+        if (!(opt->threshold > 0))
+          throw InputError("--threshold: expected a number > 0 steps");
+        if (opt->batch == 0)
+          throw InputError("--batch: expected a number >= 1");
+        MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
+        if (!*dry)
+          store.requireWritable();
+        TopoMap map = store.load();
+        auto model = loadModel(*model_path);
+        NodeImages images(store.dir());
+        NodeEmbeddings embeddings(*model, map, images);
+        embeddings.preload(store.loadEmbeddings(model->name()));
+        const auto t0 = std::chrono::steady_clock::now();
+        Progress bar("link");
+        const LinkReport r =
+            Linker(*model, images, *opt)
+                .link(map, embeddings,
+                      [&](const std::string &stage, std::size_t done,
+                          std::size_t total) { bar(done, total, stage); });
+        bar.done();
+        const double took = seconds(t0);
+        std::size_t across = 0;
+        for (const auto &e : r.added)
+          across +=
+              map.node(e.from).traversal != map.node(e.to).traversal ? 1 : 0;
+        const bool save = !*dry && !r.added.empty();
+        if (!*dry && r.embeddings_computed)
+          store.saveEmbeddings(model->name(), embeddings.all());
+        if (save) {
+          store.save(map);
+          store.setModel(model->name());
+        }
+        if (*json) {
+          JsonWriter j;
+          j.beginObject().field("map", *dir).field("model", model->name());
+          j.field("threshold", opt->threshold);
+          j.field("candidate_pairs", static_cast<long long>(r.candidate_pairs));
+          j.field("scored", static_cast<long long>(r.scored));
+          j.field("model_calls", static_cast<long long>(r.model_calls));
+          j.field("embeddings_computed",
+                  static_cast<long long>(r.embeddings_computed));
+          j.field("added", static_cast<long long>(r.added.size()));
+          j.field("across_traversals", static_cast<long long>(across));
+          j.key("edges").beginArray();
+          for (const auto &e : r.added) {
+            j.beginObject().field("from", static_cast<long long>(e.from));
+            j.field("to", static_cast<long long>(e.to))
+                .field("distance", e.distance)
+                .endObject();
+          }
+          j.endArray().field("seconds", took).field("saved", save).endObject();
+          ctx.out << j.str() << "\n";
+          return 0;
+        }
+        ctx.out << (*dry ? "would link " : "linked ") << r.added.size()
+                << " edges (" << across << " across traversals) from "
+                << r.candidate_pairs << " candidate pairs: " << r.scored
+                << " directions scored in " << r.model_calls << " model calls, "
+                << std::fixed << std::setprecision(1) << took << " s"
+                << (save ? "; saved" : "") << "\n";
         return 0;
       };
     });
@@ -382,33 +665,48 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
 
   // gnm map edit
   {
-    auto* cmd = map->add_subcommand(
-        "edit", "An interactive shell on a map (history, Tab completion, undo)");
+    auto *cmd = map->add_subcommand(
+        "edit",
+        "An interactive shell on a map (history, Tab completion, undo)");
     auto dir = std::make_shared<std::string>();
     auto script = std::make_shared<std::string>();
     addMapArg(cmd, *dir);
+    auto model_path = std::make_shared<std::string>();
     cmd->add_option("-c,--commands", *script,
                     "Run these commands (separated by ; or newlines) and exit");
-    cmd->callback([&ctx, dir, script] {
-      ctx.run = [&ctx, dir, script] {
+    cmd->add_option("--model", *model_path,
+                    "Model bundle (NAME.yaml) for prune and link");
+    cmd->callback([&ctx, dir, script, model_path] {
+      ctx.run = [&ctx, dir, script, model_path] {
         MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
+        std::unique_ptr<GnmModel> model;
         MapEditor::Hooks hooks;
+        if (!model_path->empty()) {
+          hooks.model = [&model, model_path]() -> DistanceModel & {
+            if (!model)
+              model = loadModel(*model_path);
+            return *model;
+          };
+        }
         MapEditor editor(store, ctx.out, hooks);
         const bool interactive = script->empty() && isatty(STDIN_FILENO);
-        if (interactive) return runInteractive(editor, *dir);
+        if (interactive)
+          return runInteractive(editor, *dir);
         if (!script->empty()) {
           editor.executeScript(*script);
         } else {
           std::string line;
           while (std::getline(std::cin, line))
-            if (!editor.execute(line)) break;
+            if (!editor.execute(line))
+              break;
         }
         if (editor.dirty())
-          std::cerr << "gnm: warning: unsaved changes discarded (end the commands with `save`)\n";
+          std::cerr << "gnm: warning: unsaved changes discarded (end the "
+                       "commands with `save`)\n";
         return 0;
       };
     });
   }
 }
 
-}  // namespace gnm::cli
+} // namespace gnm::cli
