@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""Time one GNM training step (forward + backward + Adam) on CPU for a few model sizes.
+
+    bench_train_step.py [--batch 64] [--threads 2] [--steps 5] [--warmup 2]
+                        [--configs 0.5/512/512,1.0/1280/1024] [--json]
+
+Each config is WIDTH/LAST_CHANNEL/ENCODING_SIZE and is timed with and without channels_last.
+Inputs are random 85x64 frames (context 5), so only the network is timed; the data path
+(gathering uint8 frames and normalising) is timed separately as "input". Results go to stdout
+(and JSON with --json) for docs/BENCHMARKS.md and the choice of train.py's defaults. The load
+average is printed too: on a shared machine, a busy neighbour makes every number slower.
+"""
+
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+
+def time_config(torch, gnm_model, width, last, enc, channels_last, batch, steps, warmup):
+    import torch.nn.functional as F
+    torch.manual_seed(0)
+    model = gnm_model.GNM(width=width, last_channel=last, obs_encoding_size=enc,
+                          goal_encoding_size=enc, goal_hidden_size=enc).train()
+    fmt = torch.channels_last if channels_last else torch.contiguous_format
+    model = model.to(memory_format=fmt)
+    opt = torch.optim.Adam(model.parameters(), lr=5e-4)
+    obs = torch.randn(batch, 18, 64, 85).contiguous(memory_format=fmt)
+    goal = torch.randn(batch, 3, 64, 85).contiguous(memory_format=fmt)
+    dist = torch.rand(batch) * 20
+    act = torch.randn(batch, 5, 4)
+    times = []
+    for i in range(warmup + steps):
+        t0 = time.perf_counter()
+        d, a = model(obs, goal)
+        loss = 0.005 * F.mse_loss(d[:, 0], dist) + 0.5 * F.mse_loss(a, act)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        if i >= warmup:
+            times.append(time.perf_counter() - t0)
+    return {"width": width, "last_channel": last, "encoding_size": enc,
+            "channels_last": channels_last,
+            "parameters": gnm_model.count_trainable_parameters(model),
+            "step_s_median": float(np.median(times)), "step_s_min": float(np.min(times)),
+            "steps_per_hour": int(3600 / float(np.median(times)))}
+
+
+def time_input(torch, batch, steps):
+    """Gather [B, 7] frames from a 20k-frame uint8 store, normalise, channels_last."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import eval_offline
+    frames = np.random.default_rng(0).integers(0, 256, (20000, 64, 85, 3), dtype=np.uint8)
+    times = []
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        idx = np.random.default_rng(1).integers(0, len(frames), (batch, 7))
+        x = eval_offline.to_network_input(frames[idx])
+        x[:, :18].contiguous(memory_format=torch.channels_last)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description="Time GNM training steps on CPU.")
+    p.add_argument("--batch", type=int, default=64)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--steps", type=int, default=5, help="timed steps per config")
+    p.add_argument("--warmup", type=int, default=2, help="untimed steps per config")
+    p.add_argument("--configs", default="0.5/512/512,1.0/1280/1024",
+                   help="comma-separated WIDTH/LAST_CHANNEL/ENCODING_SIZE")
+    p.add_argument("--formats", default="channels_last,nchw",
+                   help="memory formats to time: channels_last, nchw or both")
+    p.add_argument("--json", action="store_true")
+    args = p.parse_args()
+    import torch
+    import gnm_model
+    torch.set_num_threads(args.threads)
+    results = []
+    load0 = os.getloadavg()[0]
+    print(f"torch {torch.__version__}, {args.threads} threads, batch {args.batch}, "
+          f"load average {load0:.2f} on {os.cpu_count()} CPUs", flush=True)
+    for cfg in args.configs.split(","):
+        w, last, enc = cfg.split("/")
+        for fmt in args.formats.split(","):
+            r = time_config(torch, gnm_model, float(w), int(last), int(enc),
+                            fmt == "channels_last", args.batch, args.steps, args.warmup)
+            results.append(r)
+            print(f"width {r['width']}, last {r['last_channel']}, enc {r['encoding_size']}, "
+                  f"{fmt:13s}: {r['step_s_median']:.3f} s/step (min {r['step_s_min']:.3f}), "
+                  f"{r['parameters']:,} params, ~{r['steps_per_hour']} steps/h", flush=True)
+    inp = time_input(torch, args.batch, 5)
+    print(f"input path (gather 7 frames x {args.batch}, normalise): {inp * 1000:.1f} ms")
+    load1 = os.getloadavg()[0]
+    print(f"load average after: {load1:.2f}")
+    if args.json:
+        print(json.dumps({"threads": args.threads, "batch": args.batch, "load_before": load0,
+                          "load_after": load1, "input_s": inp, "results": results}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,491 @@
+#!/usr/bin/python3
+"""Offline scores of a GNM (checkpoint or exported bundle) on a held-out split, as JSON.
+
+    eval_offline.py MODEL --data DATA [--data DATA2 ...] [--datasets a,b] [--split test]
+                    [--max-obs 500] [--negatives 2] [--out scores.json]
+
+MODEL is a checkpoint (this project's, or an official gnm_*.pth; read by gnm_checkpoint.py and
+run in PyTorch) or a bundle NAME.yaml (run through OpenCV DNN exactly as the C++ runtime runs
+it). DATA is a folder with data_config.yaml in the authors' dataset format (gnm_dataset.py).
+
+The evaluation set is fixed by a seed: up to --max-obs observations of the split (those with
+all 21 goals 0..20 ahead when there are enough), each paired with every goal 0..20 samples
+ahead in its trajectory plus --negatives frames of other trajectories. Observations need 5
+past frames whatever the model's context size, so models with and without context are scored
+on the same pairs. Scores (overall and per dataset):
+
+  distance   pairwise_acc_far: a close goal (<= 10 ahead) predicted nearer than a far one
+             (> 12 ahead) of the same observation, over all such pairs (ties count 1/2);
+             pairwise_acc_negative: close goal vs a negative; pairwise_acc: their mean;
+             spearman_per_obs: mean over observations of the Spearman correlation of predicted
+             vs true distance over goals 0..20; spearman_pooled over all positive pairs;
+             dist_mae on positives.
+  waypoints  for goals 2..10 ahead (the action-loss range): waypoint_cos_sim, the cosine
+             similarity of predicted vs true (x, y) per waypoint, averaged; endpoint_error and
+             mean_waypoint_error (L2, normalised units: one unit = one sample's mean travel;
+             metres for an --unnormalised model); heading_error_deg of the last waypoint;
+             the same on turning observations (|final dyaw| > 15 deg) as *_turns.
+  baselines  straight: every waypoint k straight ahead at k times the dataset's mean step
+             length (measured on the evaluated observations): endpoint error and cosine;
+             pixel: distance = mean absolute pixel difference between the current frame and
+             the goal (same pairwise / Spearman scores), which easy worlds flatter.
+
+Exit codes: 0 ok, 2 bad input (one line on stderr).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from typing import Any, Dict, Optional, Sequence
+
+import numpy as np
+
+import gnm_dataset
+import gnm_preprocess
+
+TURN_THRESHOLD_DEG = 15.0
+
+
+# ----------------------------------------------------------------------------------------------
+# statistics
+
+def rankdata(values: np.ndarray) -> np.ndarray:
+    """Ranks 1..n with ties given their average rank (scipy.stats.rankdata 'average')."""
+    values = np.asarray(values, np.float64)
+    order = np.argsort(values, kind="mergesort")
+    ranks = np.empty(len(values), np.float64)
+    sorted_vals = values[order]
+    i = 0
+    n = len(values)
+    while i < n:
+        j = i
+        while j + 1 < n and sorted_vals[j + 1] == sorted_vals[i]:
+            j += 1
+        ranks[order[i:j + 1]] = 0.5 * (i + j) + 1.0
+        i = j + 1
+    return ranks
+
+
+def spearman(a: np.ndarray, b: np.ndarray) -> float:
+    """Spearman's rank correlation (Pearson on average ranks); NaN if either side is constant."""
+    if len(a) < 2:
+        return float("nan")
+    ra, rb = rankdata(a), rankdata(b)
+    ra -= ra.mean()
+    rb -= rb.mean()
+    den = math.sqrt(float((ra * ra).sum()) * float((rb * rb).sum()))
+    return float((ra * rb).sum() / den) if den > 0 else float("nan")
+
+
+def _pair_acc(near: np.ndarray, far: np.ndarray) -> Optional[tuple]:
+    """(correct count with ties 1/2, pairs) for all near x far pairs: near < far is correct."""
+    if len(near) == 0 or len(far) == 0:
+        return None
+    diff = far[None, :] - near[:, None]
+    return float((diff > 0).sum() + 0.5 * (diff == 0).sum()), int(diff.size)
+
+
+def distance_scores(ev: gnm_dataset.EvalSet, dist: np.ndarray, obs_ids: np.ndarray) -> Dict:
+    """Pairwise accuracies and Spearman correlations of predicted distances dist [G]."""
+    far_c = far_n = neg_c = neg_n = 0.0
+    rhos, pooled_pred, pooled_true = [], [], []
+    for m in obs_ids:
+        sel = ev.goal_obs == m
+        d_true, d_pred, neg = ev.goal_dist[sel], dist[sel], ev.goal_negative[sel]
+        pos_true, pos_pred = d_true[~neg], d_pred[~neg]
+        close = pos_pred[pos_true <= gnm_dataset.CLOSE_MAX]
+        r = _pair_acc(close, pos_pred[pos_true >= gnm_dataset.FAR_MIN])
+        if r:
+            far_c, far_n = far_c + r[0], far_n + r[1]
+        r = _pair_acc(close, d_pred[neg])
+        if r:
+            neg_c, neg_n = neg_c + r[0], neg_n + r[1]
+        if len(pos_true) >= 3:
+            rho = spearman(pos_pred, pos_true)
+            if not math.isnan(rho):
+                rhos.append(rho)
+        pooled_pred.append(pos_pred)
+        pooled_true.append(pos_true)
+    pp = np.concatenate(pooled_pred) if pooled_pred else np.zeros(0)
+    pt = np.concatenate(pooled_true) if pooled_true else np.zeros(0)
+    acc_far = far_c / far_n if far_n else None
+    acc_neg = neg_c / neg_n if neg_n else None
+    both = [a for a in (acc_far, acc_neg) if a is not None]
+    return {
+        "pairwise_acc": float(np.mean(both)) if both else None,
+        "pairwise_acc_far": acc_far,
+        "pairwise_acc_negative": acc_neg,
+        "pairs_far": int(far_n),
+        "pairs_negative": int(neg_n),
+        "spearman_per_obs": float(np.mean(rhos)) if rhos else None,
+        "spearman_pooled": spearman(pp, pt) if len(pp) > 2 else None,
+        "dist_mae": float(np.abs(pp - pt).mean()) if len(pp) else None,
+    }
+
+
+def _cos(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cosine similarity along the last axis, eps like torch.nn.functional.cosine_similarity."""
+    na = np.maximum(np.linalg.norm(a, axis=-1), 1e-8)
+    nb = np.maximum(np.linalg.norm(b, axis=-1), 1e-8)
+    return (a * b).sum(-1) / (na * nb)
+
+
+def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.ndarray,
+                    step_length: float) -> Dict:
+    """Waypoint scores over goals 2..10 ahead of the given observations, and the baseline."""
+    lo, hi = gnm_dataset.ACTION_RANGE
+    in_obs = np.isin(ev.goal_obs, obs_ids)
+    sel = in_obs & ~ev.goal_negative & (ev.goal_dist >= lo) & (ev.goal_dist <= hi)
+    if not sel.any():
+        return {}
+    pred = actions[sel].astype(np.float64)
+    label = ev.actions[ev.goal_obs[sel]].astype(np.float64)
+    L = label.shape[1]
+    end_err = np.linalg.norm(pred[:, -1, :2] - label[:, -1, :2], axis=-1)
+    mean_err = np.linalg.norm(pred[:, :, :2] - label[:, :, :2], axis=-1).mean(1)
+    cos = _cos(pred[:, :, :2], label[:, :, :2]).mean(1)
+    heading = np.abs(gnm_dataset.wrap_angle(np.arctan2(pred[:, -1, 3], pred[:, -1, 2])
+                                            - np.arctan2(label[:, -1, 3], label[:, -1, 2])))
+    straight = np.zeros_like(label[:, :, :2])
+    straight[:, :, 0] = step_length * np.arange(1, L + 1)
+    base_end = np.linalg.norm(straight[:, -1] - label[:, -1, :2], axis=-1)
+    base_cos = _cos(straight, label[:, :, :2]).mean(1)
+    turning = np.abs(np.arctan2(label[:, -1, 3], label[:, -1, 2])) > math.radians(
+        TURN_THRESHOLD_DEG)
+    out = {
+        "waypoint_pairs": int(sel.sum()),
+        "waypoint_cos_sim": float(cos.mean()),
+        "endpoint_error": float(end_err.mean()),
+        "mean_waypoint_error": float(mean_err.mean()),
+        "heading_error_deg": float(np.degrees(heading).mean()),
+        "straight_endpoint_error": float(base_end.mean()),
+        "straight_cos_sim": float(base_cos.mean()),
+        "straight_step_length": float(step_length),
+        "turn_fraction": float(turning.mean()),
+    }
+    if out["straight_endpoint_error"] > 0:
+        out["endpoint_gain_vs_straight"] = 1.0 - out["endpoint_error"] / \
+            out["straight_endpoint_error"]
+    if turning.any():
+        out["endpoint_error_turns"] = float(end_err[turning].mean())
+        out["straight_endpoint_error_turns"] = float(base_end[turning].mean())
+        out["waypoint_cos_sim_turns"] = float(cos[turning].mean())
+    return out
+
+
+def mean_step_length(ev: gnm_dataset.EvalSet, obs_ids: np.ndarray) -> float:
+    """Mean distance between consecutive label waypoints (the straight baseline's speed)."""
+    xy = ev.actions[obs_ids, :, :2].astype(np.float64)
+    xy = np.concatenate([np.zeros_like(xy[:, :1]), xy], 1)
+    return float(np.linalg.norm(np.diff(xy, axis=1), axis=-1).mean()) if len(xy) else 0.0
+
+
+def score(ev: gnm_dataset.EvalSet, data: gnm_dataset.SplitData, dist: np.ndarray,
+          actions: Optional[np.ndarray]) -> Dict[str, Any]:
+    """All scores, overall and per dataset (distances dist [G], actions [G, L, 4] or None)."""
+    groups = {"all": np.arange(len(ev.obs_traj))}
+    if len(data.specs) > 1:
+        for i, s in enumerate(data.specs):
+            ids = np.flatnonzero(ev.obs_dataset == i)
+            if len(ids):
+                groups[s.name] = ids
+    out: Dict[str, Any] = {}
+    for name, ids in groups.items():
+        r: Dict[str, Any] = {"observations": int(len(ids))}
+        r.update(distance_scores(ev, dist, ids))
+        if actions is not None:
+            if name == "all" and len(data.specs) > 1:
+                # the straight baseline at each dataset's own mean speed, pooled
+                r.update(_pooled_waypoints(ev, data, actions))
+            else:
+                r.update(waypoint_scores(ev, actions, ids, mean_step_length(ev, ids)))
+        out[name] = r
+    return out
+
+
+def _pooled_waypoints(ev, data, actions) -> Dict[str, Any]:
+    parts, weights = [], []
+    for i in range(len(data.specs)):
+        ids = np.flatnonzero(ev.obs_dataset == i)
+        if len(ids):
+            r = waypoint_scores(ev, actions, ids, mean_step_length(ev, ids))
+            if r:
+                parts.append(r)
+                weights.append(r["waypoint_pairs"])
+    if not parts:
+        return {}
+    out: Dict[str, Any] = {"waypoint_pairs": int(sum(weights))}
+    keys = list(dict.fromkeys(k for p in parts for k in p))
+    for key in keys:
+        if key in ("waypoint_pairs", "straight_step_length", "endpoint_gain_vs_straight"):
+            continue
+        vals = [(p[key], w * (p["turn_fraction"] if key.endswith("_turns") else 1.0))
+                for p, w in zip(parts, weights) if key in p]
+        total = sum(w for _, w in vals)
+        if total > 0:
+            out[key] = float(sum(v * w for v, w in vals) / total)
+    if out.get("straight_endpoint_error"):
+        out["endpoint_gain_vs_straight"] = 1.0 - out["endpoint_error"] / \
+            out["straight_endpoint_error"]
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# running models on the evaluation set
+
+def frames_to_nhwc(frames_u8: np.ndarray):
+    """uint8 [B, F, H, W, 3] frames -> float32 tensor [B, H, W, 3F] holding the raw 0..255.
+
+    Frames sit on the channel axis (RGB of the oldest first), so [B, 3F, H, W] in channels_last
+    memory format is a free view. (Measured on 2 cores: NumPy's uint8 transpose then one float
+    copy beats torch's strided copy by ~2x.)
+    """
+    import torch
+    b, f, h, w, _ = frames_u8.shape
+    u8 = np.ascontiguousarray(frames_u8.transpose(0, 2, 3, 1, 4)).reshape(b, h, w, 3 * f)
+    return torch.empty((b, h, w, 3 * f), dtype=torch.float32).copy_(torch.from_numpy(u8))
+
+
+def normalisation_affine(frames: int):
+    """(scale, bias), each [3 * frames]: (v / 255 - mean) / std = v * scale + bias per channel.
+
+    Equal to the runtime's two-step float32 arithmetic within a few float32 ulps. Vectors as
+    long as the channel axis (not 3) keep the multiply-add vectorised (~3x faster measured).
+    """
+    import torch
+    mean = np.tile(np.asarray(gnm_preprocess.IMAGENET_MEAN, np.float64), frames)
+    std = np.tile(np.asarray(gnm_preprocess.IMAGENET_STD, np.float64), frames)
+    return (torch.from_numpy((1.0 / (255.0 * std)).astype(np.float32)),
+            torch.from_numpy((-mean / std).astype(np.float32)))
+
+
+def nhwc_to_network(x, channels_last: bool = True):
+    """[B, H, W, C] -> [B, C, H, W]: a free view in channels_last memory format."""
+    x = x.permute(0, 3, 1, 2)
+    return x if channels_last else x.contiguous()
+
+
+def to_network_input(frames_u8: np.ndarray, channels_last: bool = True):
+    """uint8 [B, F, H, W, 3] frames -> normalised float tensor [B, 3F, H, W] (RGB per frame)."""
+    import torch
+    x = frames_to_nhwc(frames_u8)
+    scale, bias = normalisation_affine(frames_u8.shape[1])
+    return nhwc_to_network(torch.addcmul(bias, x, scale, out=x), channels_last)
+
+
+class TorchPredictor:
+    """A gnm_model.GNM in eval mode; the observation encoding is shared by its goals."""
+
+    def __init__(self, model, channels_last: bool = True) -> None:
+        import torch
+        self.model = model
+        self.channels_last = channels_last
+        self.context_size = model.context_size
+        self.len_traj_pred = model.len_traj_pred
+        if channels_last:
+            self.model = model.to(memory_format=torch.channels_last)
+
+    def predict(self, obs_u8: np.ndarray, goal_u8: np.ndarray, goal_obs: np.ndarray):
+        """obs_u8 [M, k+1, H, W, 3], goal_u8 [G, H, W, 3], goal_obs [G] -> dist [G], act."""
+        import torch
+        import gnm_model
+        fmt = torch.channels_last if self.channels_last else torch.contiguous_format
+        was_training = self.model.training
+        self.model.eval()
+        with torch.no_grad():
+            obs = to_network_input(obs_u8, self.channels_last)
+            enc = self.model.encode_observation(obs)
+            idx = torch.from_numpy(goal_obs)
+            goal = to_network_input(goal_u8[:, None], self.channels_last)
+            stacked = torch.cat([obs[idx], goal], 1).contiguous(memory_format=fmt)
+            dist, raw = self.model.predict_from_encoding(enc[idx], stacked)
+            act = gnm_model.postprocess_action(raw, self.len_traj_pred, True)
+        self.model.train(was_training)
+        return dist[:, 0].numpy(), act.numpy()
+
+
+class BundlePredictor:
+    """A bundle NAME.yaml run with OpenCV DNN, as the C++ runtime runs it."""
+
+    def __init__(self, yaml_path: str, threads: int = 2) -> None:
+        import gnm_opencv
+        try:
+            self.bundle, self.meta = gnm_opencv.OpenCVBundle.from_yaml(yaml_path, threads)
+            self.context_size = int(self.meta["context_size"])
+            self.len_traj_pred = int(self.meta["len_traj_pred"])
+        except (KeyError, TypeError, ValueError, OSError) as e:
+            raise gnm_dataset.DataError(f"{yaml_path}: not a complete GNM bundle ({e})") \
+                from None
+        except Exception as e:  # cv2.error: a graph OpenCV cannot import
+            raise gnm_dataset.DataError(f"{yaml_path}: OpenCV cannot load the bundle's graphs "
+                                        f"({str(e).strip().splitlines()[-1]})") from None
+
+    def predict(self, obs_u8: np.ndarray, goal_u8: np.ndarray, goal_obs: np.ndarray):
+        obs = to_network_input(obs_u8, channels_last=False).numpy()
+        goal = to_network_input(goal_u8[:, None], channels_last=False).numpy()
+        dist = np.zeros(len(goal_obs), np.float32)
+        act = np.zeros((len(goal_obs), self.len_traj_pred, 4), np.float32)
+        for m in np.unique(goal_obs):
+            sel = np.flatnonzero(goal_obs == m)
+            enc = self.bundle.encode(obs[m:m + 1])
+            stacked = np.concatenate([np.repeat(obs[m:m + 1], len(sel), 0), goal[sel]], 1)
+            d, _, a = self.bundle.predict(enc, stacked)
+            dist[sel], act[sel] = d[:, 0], a
+        return dist, act
+
+
+def run_predictor(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
+                  ev: gnm_dataset.EvalSet, chunk: int = 8):
+    """Predicted distance [G] and waypoints [G, L, 4] for every (observation, goal) pair."""
+    ctx = sampler.context_index(ev.obs_traj, ev.obs_time)
+    dist = np.zeros(len(ev.goal_frame), np.float32)
+    act = np.zeros((len(ev.goal_frame), predictor.len_traj_pred, 4), np.float32)
+    for s in range(0, len(ev.obs_traj), chunk):
+        obs_ids = np.arange(s, min(s + chunk, len(ev.obs_traj)))
+        sel = np.flatnonzero((ev.goal_obs >= obs_ids[0]) & (ev.goal_obs <= obs_ids[-1]))
+        d, a = predictor.predict(data.frames[ctx[obs_ids]], data.frames[ev.goal_frame[sel]],
+                                 ev.goal_obs[sel] - obs_ids[0])
+        dist[sel], act[sel] = d, a
+    return dist, act
+
+
+def pixel_distances(ev: gnm_dataset.EvalSet, data: gnm_dataset.SplitData,
+                    sampler: gnm_dataset.Sampler) -> np.ndarray:
+    """Baseline distance: mean absolute difference of current frame and goal, per pair."""
+    cur = sampler.traj_start[ev.obs_traj] + ev.obs_time
+    out = np.zeros(len(ev.goal_frame), np.float32)
+    for s in range(0, len(out), 512):
+        a = data.frames[cur[ev.goal_obs[s:s + 512]]].astype(np.int16)
+        b = data.frames[ev.goal_frame[s:s + 512]].astype(np.int16)
+        out[s:s + 512] = np.abs(a - b).reshape(len(a), -1).mean(1)
+    return out
+
+
+def evaluate(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
+             ev: gnm_dataset.EvalSet, pixel_baseline: bool = False) -> Dict[str, Any]:
+    t0 = time.time()
+    dist, act = run_predictor(predictor, data, sampler, ev)
+    out = {"scores": score(ev, data, dist, act), "eval_seconds": round(time.time() - t0, 2)}
+    if pixel_baseline:
+        out["pixel_baseline"] = score(ev, data, pixel_distances(ev, data, sampler), None)
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# command line
+
+def load_predictor(path: str, threads: int):
+    """(predictor, image_size, preprocess, waypoints_normalised, description) for MODEL."""
+    if path.endswith((".yaml", ".yml")):
+        if not os.path.isfile(path):
+            raise gnm_dataset.DataError(f"{path}: no such bundle")
+        p = BundlePredictor(path, threads)
+        m = p.meta
+        try:
+            size = tuple(int(v) for v in m["image_size"])
+            preprocess = gnm_preprocess.canonical_preprocess(m["preprocess"])
+        except (KeyError, TypeError, ValueError) as e:
+            raise gnm_dataset.DataError(f"{path}: bundle lacks a valid image_size / preprocess "
+                                        f"({e})") from None
+        return p, size, preprocess, bool(m.get("waypoints_normalised", True)), "bundle"
+    import gnm_checkpoint
+    import export_gnm
+    try:
+        loaded = gnm_checkpoint.load_checkpoint(path)
+    except gnm_checkpoint.CheckpointError as e:
+        raise gnm_dataset.DataError(str(e)) from None
+    size = tuple(loaded.data.get("image_size") or (85, 64))
+    preprocess, _ = export_gnm.choose_preprocess("auto", loaded)
+    normalised = bool(loaded.data.get("waypoints_normalised", True))
+    return TorchPredictor(loaded.model), size, preprocess, normalised, loaded.source_format
+
+
+def _round(obj):
+    if isinstance(obj, float):
+        return None if math.isnan(obj) else round(obj, 4)
+    if isinstance(obj, dict):
+        return {k: _round(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_round(v) for v in obj]
+    return obj
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    p = argparse.ArgumentParser(
+        description="Offline GNM scores (pairwise distance accuracy, Spearman, waypoint "
+                    "cosine / endpoint error, straight-ahead and pixel-difference baselines) "
+                    "on a held-out split, as JSON.",
+        epilog="Example: eval_offline.py runs/gnm/gnm.yaml --data DATA --split test "
+               "--out scores.json")
+    p.add_argument("model", help="checkpoint (.pth: this project's or official) or bundle .yaml")
+    p.add_argument("--data", action="append", required=True,
+                   help="DATA folder or data_config.yaml (repeatable)")
+    p.add_argument("--datasets", type=lambda s: s.split(","), default=None,
+                   help="comma-separated dataset names to score (default: all in --data)")
+    p.add_argument("--split", default="test", help="split name (default test)")
+    p.add_argument("--max-obs", type=int, default=500,
+                   help="observations in the evaluation set (default 500)")
+    p.add_argument("--negatives", type=int, default=2,
+                   help="negative goals per observation (default 2)")
+    p.add_argument("--seed", type=int, default=1234, help="evaluation-set seed (default 1234)")
+    p.add_argument("--on-bad-data", choices=gnm_dataset.BAD_DATA_CHOICES, default="stop",
+                   help="skip or stop at a bad trajectory (default stop)")
+    p.add_argument("--cache-dir", default="auto",
+                   help="frame cache folder (default DATA/.gnm_cache; 'none' disables)")
+    p.add_argument("--no-pixel-baseline", action="store_true",
+                   help="skip the pixel-difference baseline")
+    p.add_argument("--threads", type=int, default=2, help="CPU threads (default 2)")
+    p.add_argument("--out", default=None, help="write the JSON here as well as to stdout")
+    args = p.parse_args(argv)
+
+    import torch
+    torch.set_num_threads(max(1, args.threads))
+    try:
+        if args.max_obs < 1 or args.negatives < 0:
+            raise gnm_dataset.DataError("--max-obs must be >= 1 and --negatives >= 0")
+        predictor, size, preprocess, normalised, kind = load_predictor(args.model, args.threads)
+        specs = gnm_dataset.load_specs(args.data, args.datasets)
+        k = predictor.context_size
+        min_len = max(gnm_dataset.min_trajectory_length(
+            max(k, gnm_dataset.EVAL_MIN_HISTORY), predictor.len_traj_pred, s) for s in specs)
+        data = gnm_dataset.load_split(specs, args.split, size, preprocess, args.on_bad_data,
+                                      min_length=min_len,
+                                      cache_dir=None if args.cache_dir == "none"
+                                      else args.cache_dir,
+                                      threads=args.threads, quiet=True)
+        sampler = gnm_dataset.Sampler(data, k, predictor.len_traj_pred, normalised,
+                                      min_history=gnm_dataset.EVAL_MIN_HISTORY)
+        ev = gnm_dataset.build_eval_set(sampler, args.max_obs, args.negatives, args.seed)
+    except gnm_dataset.DataError as e:
+        print(f"eval_offline: error: {e}", file=sys.stderr)
+        return 2
+    result = evaluate(predictor, data, sampler, ev, not args.no_pixel_baseline)
+    report = {
+        "model": os.path.abspath(args.model),
+        "model_kind": kind,
+        "runtime": "opencv-dnn" if kind == "bundle" else "pytorch",
+        "split": args.split,
+        "datasets": {s.name: s.record() for s in data.specs},
+        "data": [os.path.abspath(d) for d in args.data],
+        "image_size": list(size),
+        "preprocess": preprocess,
+        "context_size": k,
+        "waypoint_units": "normalised (metric_waypoint_spacing)" if normalised else "metres",
+        "eval_set": {"observations": int(len(ev.obs_traj)), "pairs": int(len(ev.goal_frame)),
+                     "negatives_per_obs": args.negatives, "seed": args.seed},
+        "skipped": data.skipped,
+        **result,
+    }
+    text = json.dumps(_round(report), indent=2)
+    print(text)
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as f:
+            f.write(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
