@@ -1,0 +1,22 @@
+#include "robots/controllers/holonomic_controller.h"
+
+#include <cmath>
+
+#include "robots/controllers/command_limits.h"
+#include "robots/controllers/waypoint_select.h"
+
+namespace gnm {
+
+VelocityCommand HolonomicController::compute(const std::vector<NormalisedWaypoint>& waypoints,
+                                             const RobotConfig& robot) const {
+  const NormalisedWaypoint& wp = selectWaypoint(waypoints, index_);
+  const double scale = robot.metresPerWaypointUnit();
+  const double horizon = static_cast<double>(index_ + 1) / robot.frame_rate;
+  VelocityCommand cmd;
+  cmd.v = gain_ * wp.x * scale / horizon;
+  cmd.vy = gain_ * wp.y * scale / horizon;
+  cmd.w = gain_ * std::atan2(wp.sin_yaw, wp.cos_yaw) / horizon;
+  return clampCommand(cmd, robot, /*allow_reverse=*/true);
+}
+
+}  // namespace gnm
