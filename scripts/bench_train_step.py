@@ -74,14 +74,19 @@ def main() -> int:
                    help="comma-separated WIDTH/LAST_CHANNEL/ENCODING_SIZE")
     p.add_argument("--formats", default="channels_last,nchw",
                    help="memory formats to time: channels_last, nchw or both")
+    p.add_argument("--omp-wait", choices=("passive", "active", "default"), default="default",
+                   help="OMP_WAIT_POLICY to time under (default: the environment's)")
     p.add_argument("--json", action="store_true")
     args = p.parse_args()
+    if args.omp_wait != "default":
+        os.environ["OMP_WAIT_POLICY"] = args.omp_wait.upper()
     import torch
     import gnm_model
     torch.set_num_threads(args.threads)
     results = []
     load0 = os.getloadavg()[0]
     print(f"torch {torch.__version__}, {args.threads} threads, batch {args.batch}, "
+          f"OMP_WAIT_POLICY {os.environ.get('OMP_WAIT_POLICY', 'unset')}, "
           f"load average {load0:.2f} on {os.cpu_count()} CPUs", flush=True)
     for cfg in args.configs.split(","):
         w, last, enc = cfg.split("/")

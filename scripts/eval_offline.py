@@ -439,8 +439,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="skip the pixel-difference baseline")
     p.add_argument("--threads", type=int, default=2, help="CPU threads (default 2)")
     p.add_argument("--out", default=None, help="write the JSON here as well as to stdout")
+    p.add_argument("--omp-wait", choices=("passive", "active", "default"), default="passive",
+                   help="OpenMP idle-thread policy (see train.py --help)")
     args = p.parse_args(argv)
 
+    import train
+    train.set_omp_wait_policy(args.omp_wait)
     import torch
     torch.set_num_threads(max(1, args.threads))
     try:

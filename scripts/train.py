@@ -14,9 +14,11 @@ x, y divided by metric_waypoint_spacing; loss = alpha * 0.01 * MSE(distance) + (
 MSE(actions), the action term only on goals 2..10 ahead; alpha 0.5; Adam, lr 5e-4. Sampling and
 labels live in gnm_dataset.py, scores in eval_offline.py.
 
-CPU choices (measured, see the --help of each option and the report in the training issue):
-channels_last memory format (about 2x faster on CPU), width 0.5 / last conv 512 / encodings 512
-by default (~2.2 M parameters, ~0.3 s a step at batch 64 on 2 threads, ~10k steps an hour).
+CPU choices (measured with bench_train_step.py, batch 64, 2 threads): channels_last memory
+format (1.5-1.8x faster than NCHW); width 0.5 / last conv 512 / encodings 512 by default (2.2 M
+parameters, 1.8x faster a step than the official width-1.0 network, ~0.3 s a step on idle cores
+per the trial in GNM_FACTS.md, ~10k steps an hour); OpenMP threads that sleep when idle
+(--omp-wait passive: 5-9x faster than the default spin policy when other jobs share the cores).
 
 An epoch is one pass over every observation of the train split (one random goal each). Every
 step's randomness is derived from (seed, step), so a resumed run continues exactly where it
@@ -156,6 +158,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="continue from OUT_DIR/checkpoint_latest.pth (weights, optimizer, step)")
     g.add_argument("--seed", type=int, default=0, help="seed of init, sampling, augmentation")
     g.add_argument("--threads", type=int, default=2, help="torch CPU threads")
+    g.add_argument("--omp-wait", choices=("passive", "active", "default"), default="passive",
+                   help="OpenMP idle-thread policy (OMP_WAIT_POLICY); passive is much faster "
+                        "on cores shared with other jobs (an OMP_WAIT_POLICY in the "
+                        "environment wins)")
     g.add_argument("--no-channels-last", action="store_true",
                    help="use NCHW memory format (slower on CPU; for comparison)")
     g.add_argument("--log-every", type=int, default=50, help="steps between train log lines")
@@ -419,8 +425,23 @@ def eval_line(tag: str, r: Dict[str, Any]) -> str:
             f"{f('straight_endpoint_error_turns')})")
 
 
+def set_omp_wait_policy(policy: str) -> None:
+    """OMP_WAIT_POLICY for torch's OpenMP threads; must run before torch is imported.
+
+    "passive" (the default) makes idle threads sleep instead of spinning. On 2 cores shared with
+    compilers, spinning threads steal the CPU the working thread needs: measured here, a
+    width-0.5 step took 1.5 s passive vs 4.0 s with the default policy (load ~6), and 1.9 s vs
+    31 s with ACTIVE (load ~10). An OMP_WAIT_POLICY already in the environment wins.
+    """
+    if policy != "default" and "OMP_WAIT_POLICY" not in os.environ:
+        if "torch" in sys.modules:
+            print("warning: torch already imported; --omp-wait has no effect", file=sys.stderr)
+        os.environ["OMP_WAIT_POLICY"] = policy.upper()
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     args = build_parser().parse_args(argv)
+    set_omp_wait_policy(args.omp_wait)
     command = " ".join(shlex.quote(a) for a in ([sys.argv[0]] + list(
         sys.argv[1:] if argv is None else argv)))
     try:
@@ -432,6 +453,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
 
 def run(args, command: str) -> int:
+    wall_start = time.time()
     import torch
     import torch.nn.functional as F
     import eval_offline
@@ -690,7 +712,9 @@ def run(args, command: str) -> int:
     if evals and not (last_eval.get("test", {}).get("step") == step):
         run_evals()
     path = save()
-    print(f"done: {step} steps, {elapsed / 60:.1f} min of training; wrote {path}", flush=True)
+    wall = (time.time() - wall_start) / 60
+    print(f"done: {step} steps, {elapsed / 60:.1f} min of training ({wall:.1f} min wall in "
+          f"this run, data loading included); wrote {path}", flush=True)
     rc = 0
     bundle = None
     if not args.no_export:
@@ -701,6 +725,7 @@ def run(args, command: str) -> int:
                   "is kept", file=sys.stderr)
             rc = 1
     logger.write({"type": "end", "step": step, "elapsed_min": elapsed / 60.0,
+                  "wall_min_this_run": (time.time() - wall_start) / 60.0,
                   "checkpoint": path, "bundle": bundle if rc == 0 else None,
                   "last_eval": last_eval})
     return rc
