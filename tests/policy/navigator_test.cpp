@@ -1,0 +1,112 @@
+// The navigator's loop on test doubles (a fake robot walking a line of fake places, a fake model):
+// it localises, plans, advances subgoals, reaches node and image goals, and stops the robot.
+// Nothing here depends on a trained model.
+#include "policy/navigator.h"
+
+#include <gtest/gtest.h>
+
+#include "mapping/node_embeddings.h"
+#include "policy/navigator_run.h"
+#include "robots/controllers/authors_controller.h"
+#include "tests/mapping/map_fixtures.h"
+#include "tests/policy/fake_robot.h"
+
+namespace gnm::test {
+namespace {
+
+struct Scene {
+  explicit Scene(std::vector<Place> robot_places = eastward(0, 0, 12),
+                 RobotConfig cfg = testRobot())
+      : robot(cfg, std::move(robot_places)), controller(2) {
+    ids = fake.addTraversal(eastward(0, 0, 12));
+    embeddings = std::make_unique<NodeEmbeddings>(model, fake.map, fake.images);
+    nav = std::make_unique<Navigator>(fake.map, fake.images, model, *embeddings, controller,
+                                      robot.config());
+  }
+  FakeMap fake;
+  std::vector<NodeId> ids;
+  FakeNavigatorModel model;
+  FakeRobot robot;
+  AuthorsController controller;
+  std::unique_ptr<NodeEmbeddings> embeddings;
+  std::unique_ptr<Navigator> nav;
+};
+
+TEST(Navigator, WaitsForAFullContext) {
+  Scene s;
+  s.nav->setGoal(s.ids.back());
+  auto f = s.robot.nextFrame(1);
+  EXPECT_FALSE(s.nav->step(*f).ready);
+  f = s.robot.nextFrame(1);
+  EXPECT_FALSE(s.nav->step(*f).ready);
+  f = s.robot.nextFrame(1);
+  EXPECT_TRUE(s.nav->step(*f).ready);
+}
+
+TEST(Navigator, LocalisesPlansAndAdvancesTheSubgoal) {
+  Scene s;
+  s.nav->setGoal(s.ids.back());
+  NavigatorStep st;
+  for (int i = 0; i < 3; ++i) st = s.nav->step(*s.robot.nextFrame(1));
+  ASSERT_TRUE(st.ready);
+  ASSERT_TRUE(st.localization.node);
+  EXPECT_EQ(*st.localization.node, s.ids[0]);
+  EXPECT_TRUE(st.replanned);
+  EXPECT_EQ(s.nav->path().front(), s.ids[0]);
+  EXPECT_EQ(s.nav->path().back(), s.ids.back());
+  EXPECT_EQ(st.remaining, 11u);
+  // At node 0 (distance 0 < close threshold) the subgoal is the next node; that one is 1 step
+  // away (< close threshold too), so the navigator passes it for node 2.
+  ASSERT_TRUE(st.subgoal);
+  EXPECT_EQ(*st.subgoal, s.ids[2]);
+  EXPECT_FLOAT_EQ(st.subgoal_distance, 2.0f);
+  EXPECT_GT(st.command.v, 0.0);
+  EXPECT_FALSE(st.reached);
+}
+
+TEST(Navigator, ReachesAGoalNodeAndStops) {
+  Scene s;
+  s.nav->setGoal(s.ids[8]);
+  NavigationRunOptions o;
+  o.safety.time_limit = 60;
+  const NavigationResult r = runNavigation(s.robot, *s.nav, o, nullptr);
+  EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.reason;
+  EXPECT_EQ(s.robot.calls.back(), 's');
+  EXPECT_GE(s.robot.position, 6u);  // within the goal threshold (3 steps) of place 8
+  EXPECT_LE(s.robot.position, 8u);
+}
+
+TEST(Navigator, ReachesAGoalImage) {
+  Scene s;
+  const GoalMatch m = s.nav->setGoalImage(placeImage({7, 0, 0}));
+  EXPECT_EQ(m.node, s.ids[7]);
+  EXPECT_EQ(s.nav->goal(), s.ids[7]);
+  NavigationRunOptions o;
+  o.safety.time_limit = 60;
+  const NavigationResult r = runNavigation(s.robot, *s.nav, o, nullptr);
+  EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.reason;
+  EXPECT_GE(s.robot.position, 5u);
+}
+
+TEST(Navigator, UnknownGoalNodeIsAnInputError) {
+  Scene s;
+  EXPECT_THROW(s.nav->setGoal(999), InputError);
+}
+
+TEST(Navigator, NoPathToTheGoalHoldsStill) {
+  Scene s;
+  // A node the chain cannot reach: a second traversal with no edge into it.
+  const auto other = s.fake.addTraversal({{30, 30, 1}});
+  Planner check(s.fake.map);
+  ASSERT_FALSE(check.plan(s.ids[0], other[0]));
+  auto nav = std::make_unique<Navigator>(s.fake.map, s.fake.images, s.model, *s.embeddings,
+                                         s.controller, s.robot.config());
+  nav->setGoal(other[0]);
+  NavigatorStep st;
+  for (int i = 0; i < 3; ++i) st = nav->step(*s.robot.nextFrame(1));
+  EXPECT_TRUE(st.no_path);
+  EXPECT_EQ(st.command.v, 0.0);
+}
+
+}  // namespace
+}  // namespace gnm::test
