@@ -218,7 +218,8 @@ def _read(path: str) -> Any:
             ValueError, KeyError, AttributeError, TypeError, IndexError, OSError,
             UnicodeDecodeError, ImportError) as e:
         reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        if isinstance(e, EOFError) or "Ran out of input" in reason:
+        if isinstance(e, EOFError) or any(w in reason for w in ("Ran out of input", "EOF",
+                                                                 "truncated")):
             reason = f"it ends too early, truncated? ({reason})"
         raise CheckpointError(f"{path}: cannot be read ({reason}); {expected}") from None
 

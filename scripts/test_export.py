@@ -203,7 +203,7 @@ class ExportTest(unittest.TestCase):
             data = f.read()
         with open(self.path("legacy_truncated.pth"), "wb") as f:
             f.write(data[:100000])
-        self.assert_rejected(self.path("legacy_truncated.pth"), "truncated?")
+        self.assert_rejected(self.path("legacy_truncated.pth"), "truncated")
 
     def test_tolerance_failure_writes_nothing(self):
         rc, out, err = self.export(self.dar, "strict", "--tolerance", "1e-12")
