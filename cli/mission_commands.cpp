@@ -1,0 +1,237 @@
+// gnm mission check|run: validate and run mission files (policy/mission.h).
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+
+#include "cli/command_context.h"
+#include "core/errors.h"
+#include "core/json_writer.h"
+#include "policy/mission.h"
+#include "policy/mission_runner.h"
+#include "policy/navigator_setup.h"
+#include "policy/navigator_status.h"
+#include "robots/robot_catalog.h"
+#include "robots/robot_factory.h"
+#include "robots/sim/ground_truth.h"
+#include "robots/sim/sim_options.h"
+#include "robots/sim/world.h"
+
+namespace gnm::cli {
+namespace {
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_mission_stop{false};
+extern "C" void onMissionInterrupt(int) {
+  g_mission_stop = true;
+  std::signal(SIGINT, SIG_DFL);
+}
+
+// The mission's objects, loaded and checked completely before anything moves. Problems with the
+// files the mission names are reported at the mission's line for that key.
+struct LoadedMission {
+  Mission mission;
+  RobotConfig robot;
+  std::unique_ptr<NavigatorSetup> setup;
+};
+
+LoadedMission loadMission(const std::string& path) {
+  LoadedMission l;
+  l.mission = Mission::load(path);
+  const Mission& m = l.mission;
+  auto at = [&](int line, const char* key, auto&& f) {
+    try {
+      return f();
+    } catch (const ConfigError&) {
+      throw;
+    } catch (const InputError& e) {
+      throw ConfigError(m.file, line, key, e.what());
+    }
+  };
+  l.robot = at(m.robot_line, "robot", [&] { return RobotCatalog().load(m.robot); });
+  if (!m.world.empty())
+    at(m.world_line, "sim.world", [&] { return sim::World::loadShared(m.world); });
+  l.setup = at(m.map_line, "map",
+               [&] { return std::make_unique<NavigatorSetup>(m.map, m.model, l.robot); });
+  validateMission(m, *l.setup);
+  return l;
+}
+
+std::string defaultMissionLog() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  std::string base = std::string("gnm-runs/mission-") + stamp, dir = base;
+  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
+  return dir;
+}
+
+void describeSteps(std::ostream& out, const std::vector<MissionStep>& steps, int indent) {
+  for (const auto& s : steps) {
+    out << std::string(indent, ' ') << s.label << ": ";
+    if (s.kind == MissionStep::Kind::kGo) {
+      out << "go " << GoalSpec::kindName(s.goal.kind) << " " << s.goal.value << ", limit "
+          << s.time_limit << " s, on failure " << toString(s.on_failure);
+      if (s.on_failure == MissionStep::OnFailure::kRetry) out << " " << s.retries;
+      out << "\n";
+    } else if (s.kind == MissionStep::Kind::kWait) {
+      out << "wait " << s.seconds << " s\n";
+    } else {
+      out << "repeat " << s.times << " times:\n";
+      describeSteps(out, s.steps, indent + 2);
+    }
+  }
+}
+
+int runMission(CommandContext& ctx, const std::string& path, const std::string& log_arg, bool json,
+               bool realtime) {
+  LoadedMission l = loadMission(path);
+  const Mission& m = l.mission;
+  sim::SimOptions so;
+  const bool simulated = !m.world.empty();
+  if (simulated) {
+    so.world = sim::World::loadShared(m.world);
+    so.seed = m.seed;
+    so.realtime = realtime;
+    so.start = m.start;
+  }
+  auto robot_ptr = makeRobot(l.robot, simulated ? &so : nullptr);
+  Robot& robot = *robot_ptr;
+  const std::string log_dir = !log_arg.empty() ? log_arg
+                              : !m.log.empty() ? m.log
+                                               : defaultMissionLog();
+  if (fs::exists(log_dir) && !(fs::is_directory(log_dir) && fs::is_empty(log_dir)))
+    throw InputError(log_dir + ": the mission log folder already exists and is not empty");
+  fs::create_directories(log_dir);
+  fs::copy_file(m.file, fs::path(log_dir) / "mission.yaml");
+
+  NavigationRunOptions ro;
+  ro.interrupt = &g_mission_stop;
+  if (const GroundTruth* gt = groundTruthOf(robot))  // scoring and drawing only
+    ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
+  const bool tty = isatty(2);
+  bool drawn = false;
+  ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) {
+    if (tty) {
+      std::fprintf(stderr, "\r\x1b[K%s", statusLine(s, 0).c_str());
+      drawn = true;
+    }
+  };
+  ro.on_event = [&](const RunLogEvent& e) {
+    if (json) {
+      ctx.out << eventJsonLine(e) << "\n" << std::flush;
+    } else if (e.kind != "plan" && e.kind != "start") {
+      if (drawn) std::fprintf(stderr, "\r\x1b[K");
+      drawn = false;
+      std::fprintf(stderr, "  t %.1f s: %s: %s\n", e.t, e.kind.c_str(), e.message.c_str());
+    }
+  };
+  auto make_log = [&](const std::string& name, const GoalSpec& goal, const ResolvedGoal& resolved) {
+    RunLogMeta meta;
+    meta.robot = l.robot.name;
+    meta.robot_file = l.robot.file;
+    meta.map = m.map;
+    meta.model = m.model;
+    meta.goal_kind = GoalSpec::kindName(goal.kind);
+    meta.goal_value = goal.value;
+    meta.goal_node = resolved.node;
+    meta.frame_rate = l.robot.frame_rate;
+    if (simulated) meta.world = m.world;
+    if (!json) std::fprintf(stderr, "%s: %s\n", name.c_str(), resolved.describe.c_str());
+    return std::make_unique<RunLog>(fs::path(log_dir) / name, meta);
+  };
+  auto on_step = [&](const MissionStepResult& r) {
+    if (drawn) std::fprintf(stderr, "\r\x1b[K");
+    drawn = false;
+    if (json) {
+      JsonWriter j;
+      j.beginObject().field("event", "step").field("step", r.label).field("what", r.what);
+      j.field("ok", r.ok).field("skipped", r.skipped).field("attempts", r.attempts);
+      j.field("outcome", r.outcome).field("reason", r.reason).field("duration", r.duration);
+      j.field("log", r.log).endObject();
+      ctx.out << j.str() << "\n" << std::flush;
+    } else {
+      ctx.out << r.label << " " << r.what << ": "
+              << (r.ok        ? "ok"
+                  : r.skipped ? "FAILED, skipped"
+                              : "FAILED")
+              << " (" << r.outcome << ", " << r.attempts << " attempt"
+              << (r.attempts == 1 ? "" : "s") << ", " << std::fixed << std::setprecision(1)
+              << r.duration << " s)\n"
+              << std::flush;
+    }
+  };
+  MissionRunner runner(m, *l.setup, robot, ro, make_log, on_step);
+
+  g_mission_stop = false;
+  struct RestoreSignal {
+    void (*old)(int);
+    ~RestoreSignal() { std::signal(SIGINT, old); }
+  } restore{std::signal(SIGINT, onMissionInterrupt)};
+  robot.start();
+  const MissionResult result = runner.run();  // stops the robot on every exit
+  if (json) {
+    JsonWriter j;
+    j.beginObject().field("event", "result").field("mission", m.file);
+    j.field("completed", result.completed).field("aborted", result.aborted);
+    j.field("reason", result.reason).field("steps", static_cast<long long>(result.steps.size()));
+    j.field("log", log_dir).endObject();
+    ctx.out << j.str() << "\n";
+  } else {
+    ctx.out << "mission " << m.file << ": " << (result.completed ? "completed" : "not completed")
+            << " (" << result.reason << "); logs in " << log_dir << "\n";
+  }
+  return result.completed ? 0 : 1;
+}
+
+}  // namespace
+
+void registerMissionCommands(CLI::App& app, CommandContext& ctx) {
+  auto* mission = app.add_subcommand("mission", "Check and run mission files (YAML)");
+  mission->require_subcommand(1);
+  {
+    auto* cmd = mission->add_subcommand(
+        "check", "Validate a mission completely (files, keys, goals in the map) without moving");
+    auto path = std::make_shared<std::string>();
+    cmd->add_option("mission", *path, "The mission file")->required();
+    cmd->callback([&ctx, path] {
+      ctx.run = [&ctx, path] {
+        LoadedMission l = loadMission(*path);
+        ctx.out << *path << ": ok: robot " << l.robot.name << ", map " << l.mission.map << " ("
+                << l.setup->map().nodeCount() << " nodes), " << l.mission.goCount() << " go steps"
+                << (l.mission.world.empty() ? "" : ", simulated in " + l.mission.world) << "\n";
+        describeSteps(ctx.out, l.mission.steps, 2);
+        return 0;
+      };
+    });
+  }
+  {
+    auto* cmd = mission->add_subcommand(
+        "run",
+        "Run a mission: validated completely first; exit 0 when every step succeeded, 1 when "
+        "not (Ctrl-C stops the robot, writes the logs, exits)");
+    auto path = std::make_shared<std::string>();
+    auto log = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    auto realtime = std::make_shared<bool>(false);
+    cmd->add_option("mission", *path, "The mission file")->required();
+    cmd->add_option("--log", *log,
+                    "Folder for the mission's run logs (default: the mission's log:, else "
+                    "gnm-runs/mission-TIME)");
+    cmd->add_flag("--json", *json, "JSON events on stdout, one a line");
+    cmd->add_flag("--realtime", *realtime, "Pace the simulator to the wall clock");
+    cmd->callback([&ctx, path, log, json, realtime] {
+      ctx.run = [&ctx, path, log, json, realtime] {
+        return runMission(ctx, *path, *log, *json, *realtime);
+      };
+    });
+  }
+}
+
+}  // namespace gnm::cli

@@ -1,0 +1,261 @@
+// gnm navigate goal: drive a robot (or the simulator) over a recorded map to a goal node, name or
+// image, with a live status line, --json events and a run log.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "cli/command_context.h"
+#include "core/errors.h"
+#include "policy/navigator_run.h"
+#include "policy/navigator_setup.h"
+#include "policy/navigator_status.h"
+#include "policy/run_log.h"
+#include "robots/robot_catalog.h"
+#include "robots/robot_factory.h"
+#include "robots/sim/ground_truth.h"
+#include "robots/sim/sim_options.h"
+#include "robots/sim/world.h"
+
+namespace gnm::cli {
+namespace {
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+extern "C" void onNavigateInterrupt(int) {
+  g_stop = true;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+Pose2 parseStart(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  bool ok = true;
+  while (ok && std::getline(ss, part, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      ok = used == part.size();
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || v.size() != 3)
+    throw InputError("--start '" + text + "': expected x,y,yaw (metres, metres, radians)");
+  return Pose2(v[0], v[1], v[2]);
+}
+
+// A new folder name for a run log: gnm-runs/navigate-20240501-120000[-N].
+std::string defaultLogDir(const std::string& what) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  std::string base = "gnm-runs/" + what + "-" + stamp;
+  std::string dir = base;
+  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
+  return dir;
+}
+
+struct NavigateArgs {
+  std::string map, robot, node, name, image, world, start, model, log;
+  double time_limit = 300;
+  double close_threshold = 3.0, goal_threshold = 3.0;
+  int lost_steps = 8;
+  bool json = false, log_frames = false, realtime = false, allow_collisions = false;
+  std::uint64_t seed = 1;
+};
+
+// Prints the live status on stderr: one rewritten line on a terminal, else a line every few
+// seconds of robot time; events as lines (or JSON lines on stdout with --json).
+class RunPrinter {
+ public:
+  RunPrinter(CommandContext& ctx, bool json) : ctx_(ctx), json_(json), tty_(isatty(2)) {}
+  ~RunPrinter() { clear(); }
+
+  void step(const RunLogStep& s) {
+    const auto now = std::chrono::steady_clock::now();
+    if (have_last_) {
+      const double dt = std::chrono::duration<double>(now - last_).count();
+      if (dt > 0) rate_ = rate_ == 0 ? 1.0 / dt : 0.8 * rate_ + 0.2 / dt;
+    }
+    have_last_ = true;
+    last_ = now;
+    const std::string line = statusLine(s, rate_);
+    if (tty_) {
+      std::fprintf(stderr, "\r\x1b[K%s", line.c_str());
+      drawn_ = true;
+    } else if (s.t >= next_print_) {
+      std::fprintf(stderr, "%s\n", line.c_str());
+      next_print_ = s.t + kPrintEvery;
+    }
+  }
+  void event(const RunLogEvent& e) {
+    if (json_) {
+      ctx_.out << eventJsonLine(e) << "\n" << std::flush;
+      return;
+    }
+    if (e.kind == "plan") return;
+    clear();
+    std::fprintf(stderr, "t %.1f s: %s: %s\n", e.t, e.kind.c_str(), e.message.c_str());
+  }
+  void clear() {
+    if (drawn_) std::fprintf(stderr, "\r\x1b[K");
+    drawn_ = false;
+  }
+
+ private:
+  static constexpr double kPrintEvery = 5.0;  // robot seconds between status lines off a tty
+  CommandContext& ctx_;
+  bool json_, tty_;
+  bool drawn_ = false, have_last_ = false;
+  std::chrono::steady_clock::time_point last_;
+  double rate_ = 0, next_print_ = 0;
+};
+
+int navigate(CommandContext& ctx, const NavigateArgs& o) {
+  const int goals = !o.node.empty() + !o.name.empty() + !o.image.empty();
+  if (goals != 1) throw InputError("give exactly one goal: --node N, --name NAME or --image G.png");
+  if (o.time_limit < 0) throw InputError("--time-limit: expected seconds >= 0 (0: no limit)");
+  if (!(o.close_threshold > 0) || !(o.goal_threshold > 0))
+    throw InputError("--close-threshold/--goal-threshold: expected a number of steps > 0");
+  if (o.lost_steps < 1) throw InputError("--lost-steps: expected a number >= 1");
+  if (o.world.empty() && !o.start.empty())
+    throw InputError("--start needs --sim (a real robot starts where it stands)");
+  GoalSpec goal;
+  goal.kind = !o.node.empty()   ? GoalSpec::Kind::kNode
+              : !o.name.empty() ? GoalSpec::Kind::kName
+                                : GoalSpec::Kind::kImage;
+  goal.value = !o.node.empty() ? o.node : !o.name.empty() ? o.name : o.image;
+
+  const RobotConfig robot = RobotCatalog().load(o.robot);
+  NavigatorOptions nopt;
+  nopt.close_threshold = o.close_threshold;
+  nopt.goal_threshold = o.goal_threshold;
+  NavigatorSetup setup(o.map, o.model, robot, nopt);
+  setup.checkGoal(goal);
+
+  sim::SimOptions so;
+  const bool simulated = !o.world.empty();
+  if (simulated) {
+    so.world = sim::World::loadShared(o.world);
+    so.seed = o.seed;
+    so.realtime = o.realtime;
+    if (!o.start.empty()) so.start = parseStart(o.start);
+  }
+  auto robot_ptr = makeRobot(robot, simulated ? &so : nullptr);
+  Robot& r = *robot_ptr;
+  const ResolvedGoal rg = setup.setGoal(goal);
+
+  RunLogMeta meta;
+  meta.robot = robot.name;
+  meta.robot_file = robot.file;
+  meta.map = fs::absolute(o.map).string();
+  meta.model = fs::absolute(o.model).string();
+  meta.goal_kind = GoalSpec::kindName(goal.kind);
+  meta.goal_value = goal.value;
+  meta.goal_node = rg.node;
+  meta.frame_rate = robot.frame_rate;
+  meta.frames = o.log_frames;
+  if (simulated) {
+    meta.world = fs::absolute(o.world).string();
+    meta.sim_start = so.start;
+  }
+  const std::string log_dir = o.log.empty() ? defaultLogDir("navigate") : o.log;
+  RunLog log(log_dir, meta);
+
+  NavigationRunOptions ro;
+  ro.safety.time_limit = o.time_limit;
+  ro.safety.lost_steps = o.lost_steps;
+  ro.safety.stop_on_collision = !o.allow_collisions;
+  ro.log_frames = o.log_frames;
+  ro.interrupt = &g_stop;
+  if (const GroundTruth* gt = groundTruthOf(r)) {  // scoring and drawing only
+    ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
+  }
+  RunPrinter printer(ctx, o.json);
+  ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) { printer.step(s); };
+  ro.on_event = [&](const RunLogEvent& e) { printer.event(e); };
+  if (!o.json)
+    std::fprintf(stderr, "navigating %s to %s over %s (%zu nodes); log %s\n", robot.name.c_str(),
+                 rg.describe.c_str(), o.map.c_str(), setup.map().nodeCount(), log_dir.c_str());
+
+  g_stop = false;
+  struct RestoreSignal {
+    void (*old)(int);
+    ~RestoreSignal() { std::signal(SIGINT, old); }
+  } restore{std::signal(SIGINT, onNavigateInterrupt)};
+  NavigationResult result;
+  try {
+    r.start();
+    result = runNavigation(r, setup.navigator(), ro, &log);  // stops the robot on every exit
+  } catch (const std::exception& e) {
+    r.stop();
+    printer.clear();
+    log.finish("failed", e.what(), 0);
+    throw;
+  }
+  // Ctrl-C: the loop stopped the robot; now the log, then exit.
+  log.finish(toString(result.outcome), result.reason, result.duration);
+  printer.clear();
+  if (o.json) {
+    ctx.out << resultJsonLine(result, rg.describe, log_dir) << "\n";
+  } else {
+    ctx.out << (result.reached() ? "reached " : "did not reach ") << rg.describe << ": "
+            << toString(result.outcome) << " (" << result.reason << ") after " << std::fixed
+            << std::setprecision(1) << result.duration << " s, " << result.steps << " steps; log "
+            << log_dir << "\n";
+  }
+  return result.reached() ? 0 : 1;
+}
+
+}  // namespace
+
+void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
+  auto* nav = app.add_subcommand("navigate", "Drive a robot over a recorded map to a goal");
+  nav->require_subcommand(1);
+  auto o = std::make_shared<NavigateArgs>();
+  auto* cmd = nav->add_subcommand(
+      "goal",
+      "Navigate to a goal node, name or image; exit 0 when reached, 1 when not (Ctrl-C stops "
+      "the robot, writes the log, exits)");
+  cmd->add_option("--map", o->map, "The map directory")->required();
+  cmd->add_option("--robot", o->robot, "Robot name or YAML file")->required();
+  auto* node = cmd->add_option("--node", o->node, "Goal: a node id");
+  auto* name = cmd->add_option("--name", o->name, "Goal: a node name");
+  auto* image = cmd->add_option("--image", o->image, "Goal: an image (localised in the map)");
+  node->excludes(name)->excludes(image);
+  name->excludes(image);
+  cmd->add_option("--model", o->model, "Model bundle (NAME.yaml)")->required();
+  cmd->add_option("--sim", o->world, "Drive the simulator in this world (.ot or .bt)");
+  cmd->add_option("--start", o->start, "Simulator start pose x,y,yaw (default: a free pose)");
+  cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
+  cmd->add_flag("--realtime", o->realtime, "Pace the simulator to the wall clock");
+  cmd->add_option("--time-limit", o->time_limit, "Seconds of robot time before giving up (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--close-threshold", o->close_threshold,
+                  "Pass a subgoal predicted nearer than this many steps")
+      ->capture_default_str();
+  cmd->add_option("--goal-threshold", o->goal_threshold,
+                  "Reached when localised at the goal nearer than this many steps")
+      ->capture_default_str();
+  cmd->add_option("--lost-steps", o->lost_steps, "Steps lost before the recovery motion starts")
+      ->capture_default_str();
+  cmd->add_flag("--allow-collisions", o->allow_collisions,
+                "Keep going after a collision event (default: stop the run)");
+  cmd->add_flag("--json", o->json, "JSON events on stdout, one a line, then the result");
+  cmd->add_option("--log", o->log,
+                  "Run log directory (new or empty; default gnm-runs/navigate-TIME)");
+  cmd->add_flag("--log-frames", o->log_frames, "Also save every camera frame into the log");
+  cmd->callback([&ctx, o] { ctx.run = [&ctx, o] { return navigate(ctx, *o); }; });
+}
+
+}  // namespace gnm::cli
