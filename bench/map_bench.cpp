@@ -4,14 +4,19 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <random>
 #include <unordered_map>
 
+#include "mapping/linker.h"
 #include "mapping/map_store.h"
+#include "mapping/node_embeddings.h"
+#include "mapping/node_images.h"
 #include "mapping/planner.h"
 #include "mapping/topo_map.h"
+#include "policy/gnm_model.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -161,6 +166,56 @@ void BM_OpenAndPlan10k(benchmark::State& state) {
   state.counters["nodes"] = nodes;
 }
 BENCHMARK(BM_OpenAndPlan10k)->Unit(benchmark::kMillisecond);
+
+// `map link` on a 1,000-node two-traversal map with a full-size GNM (GNM_BENCH_MODEL names its
+// bundle, e.g. one exported by scripts/export_gnm.py from make_authors_checkpoint.py --width 1).
+// Two 500-node traversals 0.25 m apart per node cross each other; images are textured noise at
+// the LoCoBot's 160x120: the cost of linking depends on how many candidates are scored, not on
+// what the images show. (What fraction of true links it finds needs a trained model and the
+// simulator's ground truth; see docs/BENCHMARKS.md.)
+void BM_Link1000(benchmark::State& state) {
+  const char* bundle = std::getenv("GNM_BENCH_MODEL");
+  if (!bundle) {
+    state.SkipWithError("set GNM_BENCH_MODEL to a full-size GNM bundle (NAME.yaml)");
+    return;
+  }
+  auto model = gnm::GnmModel::load(bundle);
+  constexpr int kPerTraversal = 500;
+  constexpr double kSpacing = 0.25;  // metres between nodes
+  std::mt19937 rng(3);
+  for (auto _ : state) {
+    state.PauseTiming();
+    TopoMap map;
+    gnm::NodeImages images;
+    for (int t = 0; t < 2; ++t) {
+      for (int i = 0; i < kPerTraversal; ++i) {
+        MapNode n;
+        n.id = map.nextNodeId();
+        n.image = "images/" + std::to_string(n.id) + ".png";
+        const double s = (i - kPerTraversal / 2) * kSpacing;
+        // Traversal 0 runs east, traversal 1 north; they cross at the middle (each in its own
+        // odometry frame, as recorded).
+        n.odometry = t == 0 ? gnm::Pose2(s, 0, 0) : gnm::Pose2(0, s, 1.5707963);
+        n.time = i * 1.0;
+        n.traversal = t;
+        map.addNode(n);
+        cv::Mat img(120, 160, CV_8UC3);
+        cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
+        images.put(map.node(n.id), img);
+        if (i > 0) map.addEdge({n.id - 1, n.id, 4.0, EdgeKind::kTemporal, ""});
+      }
+    }
+    gnm::NodeEmbeddings embeddings(*model, map, images);
+    state.ResumeTiming();
+    const gnm::LinkReport r =
+        gnm::Linker(*model, images, gnm::LinkerOptions{}).link(map, embeddings);
+    state.counters["candidate_pairs"] = static_cast<double>(r.candidate_pairs);
+    state.counters["scored"] = static_cast<double>(r.scored);
+    state.counters["model_calls"] = static_cast<double>(r.model_calls);
+    state.counters["embeddings"] = static_cast<double>(r.embeddings_computed);
+  }
+}
+BENCHMARK(BM_Link1000)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

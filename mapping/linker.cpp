@@ -32,16 +32,11 @@ Linker::Linker(DistanceModel& model, NodeImages& images, LinkerOptions options)
 
 std::vector<std::pair<NodeId, NodeId>> Linker::candidates(const TopoMap& map,
                                                           NodeEmbeddings& embeddings) {
-  // Position of every node in its traversal's capture order.
-  std::unordered_map<NodeId, std::pair<int, long>> position;
-  for (int t : map.traversals()) {
-    const std::vector<NodeId> order = map.traversalNodes(t);
-    for (std::size_t i = 0; i < order.size(); ++i) position[order[i]] = {t, static_cast<long>(i)};
-  }
   auto chained = [&](NodeId a, NodeId b) {
-    const auto& pa = position.at(a);
-    const auto& pb = position.at(b);
-    return pa.first == pb.first && std::abs(pa.second - pb.second) < options_.min_order_gap;
+    const MapNode& na = map.node(a);
+    const MapNode& nb = map.node(b);
+    return na.traversal == nb.traversal &&
+           std::abs(na.time - nb.time) < options_.min_revisit_seconds;
   };
   std::set<std::pair<NodeId, NodeId>> pairs;
   auto add = [&](NodeId a, NodeId b) {

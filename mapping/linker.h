@@ -18,13 +18,14 @@ struct LinkerOptions {
   static constexpr double kDefaultThreshold = 3.0;  // the authors' close_threshold
   double threshold = kDefaultThreshold;
   // Candidates by observation similarity: each node's k most similar nodes (any traversal).
-  std::size_t top_k = 8;
+  std::size_t top_k = 5;
   // Candidates by odometry, within a traversal only (odometry drifts between traversals):
   // nodes closer than this many metres.
-  double odometry_radius = 2.0;
-  // Pairs of one traversal fewer than this many nodes apart in capture order are left to the
-  // temporal chain (which already joins them) and never proposed, so candidates go to revisits.
-  int min_order_gap = 4;
+  double odometry_radius = 1.0;
+  // Nodes of one traversal captured less than this many seconds apart are left to the temporal
+  // chain (which already joins them) and never proposed: within a traversal, candidates are
+  // revisits (loops), not the next few nodes.
+  double min_revisit_seconds = 10.0;
   // The most goal images scored in one DistanceModel::distances() call.
   std::size_t batch = 32;
 };

@@ -85,12 +85,9 @@ TEST(Linker, ClosesLoopsWithinATraversalButLeavesTheChainToItself) {
   opt.odometry_radius = 1.5;
   Linker linker(model, f.images, opt);
   emb.computeAll();
-  for (const auto& [x, y] : linker.candidates(f.map, emb)) {
-    const auto order = f.map.traversalNodes(0);
-    const long gap = std::abs(std::find(order.begin(), order.end(), x) -
-                              std::find(order.begin(), order.end(), y));
-    EXPECT_GE(gap, opt.min_order_gap) << x << " " << y;
-  }
+  for (const auto& [x, y] : linker.candidates(f.map, emb))
+    EXPECT_GE(std::abs(f.map.node(x).time - f.map.node(y).time), opt.min_revisit_seconds)
+        << x << " " << y;
   linker.link(f.map, emb);
   EXPECT_TRUE(f.map.hasEdge(a[2], a[25]));  // first pass x = 2 -> second pass x = 3
   EXPECT_TRUE(f.map.hasEdge(a[24], a[3]));  // second pass x = 2 -> first pass x = 3

@@ -231,11 +231,20 @@ TEST_F(EditorTest, PrunesAndLinksWithAModel) {
   EXPECT_EQ(ed.map().nodeCount(), 4u);
   ed.execute("undo");
   EXPECT_EQ(ed.map().nodeCount(), 8u);
-  // One chain: only pairs at least min_order_gap (4) apart are candidates; 0 -> 4 is 4 steps.
+  // Within one traversal only revisits (10 s or more apart) are candidates: this chain was
+  // imported at 1 s spacing, so nothing links; imported at 4 s, 0 -> 4 (4 steps) does.
   ed.execute("link 4.5");
-  ASSERT_TRUE(ed.map().hasEdge(0, 4));
-  EXPECT_EQ(ed.map().edge(0, 4).kind, EdgeKind::kLinked);
-  EXPECT_FALSE(ed.map().hasEdge(0, 2));
+  EXPECT_EQ(ed.map().edgeCount(), 7u);
+  const auto src = makeTopomap("editor_link_dt4", 8);
+  TopomapImportOptions slow;
+  slow.dt = 4.0;
+  importTopomap(src, src.parent_path() / "map", slow);
+  MapStore store = MapStore::open(src.parent_path() / "map", MapStore::Access::kWrite);
+  MapEditor ed4(store, out_, hooks);
+  ed4.execute("link 4.5");
+  ASSERT_TRUE(ed4.map().hasEdge(0, 4));
+  EXPECT_EQ(ed4.map().edge(0, 4).kind, EdgeKind::kLinked);
+  EXPECT_FALSE(ed4.map().hasEdge(0, 2));  // 8 s apart: the chain's business
 }
 
 TEST_F(EditorTest, CompletesCommandsNamesAndWords) {
