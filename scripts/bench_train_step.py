@@ -8,7 +8,9 @@ Each config is WIDTH/LAST_CHANNEL/ENCODING_SIZE and is timed with and without ch
 Inputs are random 85x64 frames (context 5), so only the network is timed; the data path
 (gathering uint8 frames and normalising) is timed separately as "input". Results go to stdout
 (and JSON with --json) for docs/BENCHMARKS.md and the choice of train.py's defaults. The load
-average is printed too: on a shared machine, a busy neighbour makes every number slower.
+average is printed too: on a shared machine, a busy neighbour makes every wall time slower;
+the process CPU time per step (all threads) is the steadier figure there, and with
+--threads 1 it is what one idle core would take.
 """
 
 import argparse
@@ -32,9 +34,10 @@ def time_config(torch, gnm_model, width, last, enc, channels_last, batch, steps,
     goal = torch.randn(batch, 3, 64, 85).contiguous(memory_format=fmt)
     dist = torch.rand(batch) * 20
     act = torch.randn(batch, 5, 4)
-    times = []
+    times, cpu = [], []
     for i in range(warmup + steps):
         t0 = time.perf_counter()
+        c0 = time.process_time()
         d, a = model(obs, goal)
         loss = 0.005 * F.mse_loss(d[:, 0], dist) + 0.5 * F.mse_loss(a, act)
         opt.zero_grad(set_to_none=True)
@@ -42,10 +45,12 @@ def time_config(torch, gnm_model, width, last, enc, channels_last, batch, steps,
         opt.step()
         if i >= warmup:
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
     return {"width": width, "last_channel": last, "encoding_size": enc,
             "channels_last": channels_last,
             "parameters": gnm_model.count_trainable_parameters(model),
             "step_s_median": float(np.median(times)), "step_s_min": float(np.min(times)),
+            "cpu_s_median": float(np.median(cpu)),
             "steps_per_hour": int(3600 / float(np.median(times)))}
 
 
@@ -96,7 +101,8 @@ def main() -> int:
             results.append(r)
             print(f"width {r['width']}, last {r['last_channel']}, enc {r['encoding_size']}, "
                   f"{fmt:13s}: {r['step_s_median']:.3f} s/step (min {r['step_s_min']:.3f}), "
-                  f"{r['parameters']:,} params, ~{r['steps_per_hour']} steps/h", flush=True)
+                  f"{r['parameters']:,} params, ~{r['steps_per_hour']} steps/h; process CPU "
+                  f"{r['cpu_s_median']:.3f} s/step", flush=True)
     inp = time_input(torch, args.batch, 5)
     print(f"input path (gather 7 frames x {args.batch}, normalise): {inp * 1000:.1f} ms")
     load1 = os.getloadavg()[0]

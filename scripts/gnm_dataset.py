@@ -848,7 +848,8 @@ def _cmd_check(args) -> int:
     report: Dict[str, Any] = {}
     for split in args.splits.split(","):
         data = load_split(specs, split, args.image_size, args.preprocess, args.on_bad_data,
-                          cache_dir=None if args.no_cache else "auto", threads=args.threads,
+                          cache_dir=None if args.no_cache else args.cache_dir,
+                          threads=args.threads,
                           quiet=args.json)
         sampler = Sampler(data)
         per = {}
@@ -898,6 +899,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    choices=gnm_preprocess.PREPROCESS_METHODS)
     c.add_argument("--on-bad-data", choices=BAD_DATA_CHOICES, default="stop")
     c.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
+    c.add_argument("--cache-dir", default="auto",
+                   help="frame cache folder (default: DATA/.gnm_cache)")
     c.add_argument("--threads", type=int, default=2)
     c.add_argument("--json", action="store_true", help="print the statistics as JSON")
     s = sub.add_parser("synth", help="write a small synthetic dataset in the authors' format")

@@ -29,7 +29,10 @@ stopped. Outputs in --out-dir:
                             on Ctrl-C and at the end. --keep-epochs adds checkpoint_epochNNN.pth.
     log.jsonl               one JSON object a line: {"type": "train", ...} every --log-every
                             steps, {"type": "eval", ...} after each evaluation, "start" / "end".
+    NAME.pth                the final weights without optimizer state (~9 MB at the default
+                            width): keep them beside the bundle for --init-from.
     NAME.yaml/.obs.onnx/.goal.onnx   the bundle (export_gnm.py), unless --no-export.
+                            NAME is --export, default OUT_DIR/gnm.
 
 Exit codes: 0 done, 1 export failed, 2 bad input (one line on stderr), 130 interrupted (a
 checkpoint was written; rerun with --resume).
@@ -103,6 +106,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip bad trajectories with a warning, or stop with an error")
     g.add_argument("--cache-dir", default="auto",
                    help="decoded-frame cache ('auto': DATA/.gnm_cache; 'none' disables)")
+    g.add_argument("--dataset-balance", choices=("proportional", "sqrt", "equal"),
+                   default="proportional",
+                   help="how often each dataset is sampled: in proportion to its observations "
+                        "(the authors' concatenation), to their square root, or equally")
     g.add_argument("--negative-prob", type=float, default=0.05,
                    help="probability that a sample's goal is a negative (another trajectory)")
     g = p.add_argument_group("model")
@@ -521,6 +528,7 @@ def run(args, command: str) -> int:
         elapsed = float(resume["training"].get("elapsed_s", 0.0))
 
     steps_per_epoch = max(1, len(sampler) // args.batch)
+    sample_p = dataset_sampling(sampler, args.dataset_balance)
     limits = []
     if args.epochs is not None:
         limits.append(args.epochs * steps_per_epoch)
@@ -576,13 +584,14 @@ def run(args, command: str) -> int:
         c = 0.5 * (1.0 + math.cos(math.pi * progress()))
         return args.lr * (args.lr_final_frac + (1.0 - args.lr_final_frac) * c)
 
-    def save(extra_name: Optional[str] = None) -> str:
+    def save(extra_name: Optional[str] = None, weights_only_path: Optional[str] = None) -> str:
         training = {
             "epoch": step // steps_per_epoch, "step": step, "steps_per_epoch": steps_per_epoch,
             "elapsed_s": round(elapsed, 1), "elapsed_min": round(elapsed / 60.0, 2),
             "lr": lr_now(), "batch": args.batch, "seed": args.seed, "threads": args.threads,
             "alpha": args.alpha, "augment": args.augment, "flip": args.flip,
             "turn_weight": args.turn_weight, "negative_prob": args.negative_prob,
+            "dataset_balance": args.dataset_balance,
             "lr_decay": args.lr_decay, "base_lr": args.lr, "channels_last": channels_last,
             "command": command, "git_commit": git_commit(),
             "torch_version": str(torch.__version__), **init_record,
@@ -592,6 +601,11 @@ def run(args, command: str) -> int:
                 training[f"train_{key}"] = round(float(state[key]), 5)
         if last_eval:
             training["last_eval"] = last_eval
+        if weights_only_path:
+            gnm_checkpoint.save_project_checkpoint(weights_only_path, model,
+                                                   image_size=image_size, preprocess=preprocess,
+                                                   data=data_record, training=training)
+            return weights_only_path
         path = os.path.join(args.out_dir, LATEST)
         gnm_checkpoint.save_project_checkpoint(path, model, image_size=image_size,
                                                preprocess=preprocess, data=data_record,
@@ -652,8 +666,11 @@ def run(args, command: str) -> int:
             t0 = time.time()
             epoch, pos = divmod(step, steps_per_epoch)
             if epoch_perm[0] != epoch:
-                epoch_perm = (epoch, np.random.default_rng([args.seed, 7, epoch]).permutation(
-                    len(sampler)))
+                epoch_rng = np.random.default_rng([args.seed, 7, epoch])
+                if sample_p is None:
+                    epoch_perm = (epoch, epoch_rng.permutation(len(sampler)))
+                else:
+                    epoch_perm = (epoch, epoch_rng.choice(len(sampler), len(sampler), p=sample_p))
             ids = epoch_perm[1][pos * args.batch:(pos + 1) * args.batch]
             rng = np.random.default_rng([args.seed, 11, step])
             obs, goal, dist, actions, weight = maker(sampler.make_batch(ids, rng), rng)
@@ -716,19 +733,41 @@ def run(args, command: str) -> int:
     print(f"done: {step} steps, {elapsed / 60:.1f} min of training ({wall:.1f} min wall in "
           f"this run, data loading included); wrote {path}", flush=True)
     rc = 0
-    bundle = None
+    bundle = args.export or os.path.join(args.out_dir, "gnm")
+    bundle = bundle[:-5] if bundle.endswith(".yaml") else bundle
+    # the weights to keep beside the bundle (no optimizer state: a third of the size), so a
+    # later run can continue from them with --init-from
+    weights = save(weights_only_path=f"{bundle}.pth")
+    print(f"weights: {weights}", flush=True)
     if not args.no_export:
-        bundle = args.export or os.path.join(args.out_dir, "gnm")
-        rc = export_bundle(path, bundle, mean_spacing, mixture, args.threads)
+        rc = export_bundle(weights, bundle, mean_spacing, mixture, args.threads)
         if rc != 0:
             print(f"train: error: export_gnm.py failed (exit {rc}); the checkpoint {path} "
                   "is kept", file=sys.stderr)
             rc = 1
     logger.write({"type": "end", "step": step, "elapsed_min": elapsed / 60.0,
                   "wall_min_this_run": (time.time() - wall_start) / 60.0,
-                  "checkpoint": path, "bundle": bundle if rc == 0 else None,
+                  "checkpoint": path, "weights": weights,
+                  "bundle": f"{bundle}.yaml" if rc == 0 and not args.no_export else None,
                   "last_eval": last_eval})
     return rc
+
+
+def dataset_sampling(sampler: gnm_dataset.Sampler, balance: str) -> Optional[np.ndarray]:
+    """Per-observation sampling probabilities for --dataset-balance (None: a plain shuffle).
+
+    Dataset d gets a share proportional to n_d ** a of the draws, a = 1 / 0.5 / 0 for
+    proportional / sqrt / equal; an epoch is then len(sampler) draws with replacement.
+    """
+    if balance == "proportional":
+        return None
+    ds = sampler.traj_ds[sampler.sample_traj]
+    counts = np.bincount(ds).astype(np.float64)
+    power = 0.5 if balance == "sqrt" else 0.0
+    share = np.where(counts > 0, counts ** power, 0.0)
+    share /= share.sum()
+    p = share[ds] / counts[ds]
+    return p / p.sum()
 
 
 def export_bundle(checkpoint: str, name: str, spacing: float, mixture: str,

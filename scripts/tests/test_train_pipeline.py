@@ -127,6 +127,9 @@ def main() -> int:
             with open(path, "rb") as f:
                 digest = hashlib.sha256(f.read()).hexdigest()
             check(digest == meta["onnx"][part]["sha256"], f"{part} file and sha256")
+        check(os.path.isfile(name + ".pth") and
+              torch.load(name + ".pth", map_location="cpu").get("optimizer_state") is None,
+              "weights-only gnm.pth beside the bundle")
         tr = meta["training"]
         check(tr.get("metric_waypoint_spacing") == 0.15 and "data_mixture" in tr and
               "synth_robot1" in tr["data_mixture"] and tr.get("step") == 8 and
