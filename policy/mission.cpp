@@ -86,6 +86,10 @@ struct StepReader {
     s.line = lineOf(n);
     int kinds = 0;
     for (const char* k : {"go", "wait", "repeat"}) kinds += n[k] ? 1 : 0;
+    if (kinds == 0 && n.size() > 0) {
+      const YAML::Node k = n.begin()->first;
+      fail(k, key + "." + k.Scalar(), "unknown step; expected go, wait or repeat");
+    }
     if (kinds != 1) fail(n, key, "expected exactly one of go, wait or repeat");
     auto allow = [&](std::initializer_list<const char*> keys) {
       for (const auto& kv : n) {

@@ -23,7 +23,8 @@ namespace gnm {
 //   log: runs/office               # optional run log folder (default gnm-runs/mission-TIME)
 //   defaults:                      # optional, for every go step
 //     time_limit: 120              # seconds of robot time (default 300)
-//     on_failure: abort            # abort | skip | retry N (default abort)
+//     on_failure: abort            # abort | skip | retry N (default abort); retry N tries
+//                                  # again up to N times, then aborts
 //   steps:
 //     - go: {node: 12}             # or {name: kitchen} or {image: goal.png}
 //       time_limit: 60
