@@ -1,5 +1,8 @@
 // gnm navigate goal: drive a robot (or the simulator) over a recorded map to a goal node, name or
 // image, with a live status line, --json events and a run log.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -9,10 +12,12 @@
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli/command_context.h"
 #include "core/errors.h"
+#include "core/json_writer.h"
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/navigator_status.h"
@@ -22,6 +27,7 @@
 #include "robots/sim/ground_truth.h"
 #include "robots/sim/sim_options.h"
 #include "robots/sim/world.h"
+#include "robots/teleop/teleop_path.h"
 
 namespace gnm::cli {
 namespace {
@@ -217,6 +223,140 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   return result.reached() ? 0 : 1;
 }
 
+// ---- gnm demo: the whole loop in the simulator on shipped defaults
+
+struct DemoArgs {
+  std::string out, model;
+  std::uint64_t seed = 3;
+  double length = 6.0;
+  double time_limit = 180;
+  bool json = false;
+};
+
+// Runs this same gnm binary with `args` (the very code paths the commands use), output to `log`.
+void runSelf(const std::vector<std::string>& args, const fs::path& log, const std::string& what) {
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  std::vector<std::string> all{self};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("demo: cannot run " + self + " for " + what);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("demo: " + what + " failed (see " + log.string() + ")");
+}
+
+// Metres from the goal pose (ground truth) within which the demo counts a success.
+constexpr double kDemoSuccessRadius = 1.0;
+
+std::string shippedModel() { return std::string(GNM_SOURCE_DIR) + "/examples/models/gnm_sim.yaml"; }
+
+int demo(CommandContext& ctx, const DemoArgs& a) {
+  const std::string model = a.model.empty() ? shippedModel() : a.model;
+  if (!fs::exists(model))
+    throw InputError(model +
+                     ": no model there; the shipped model (examples/models/gnm_sim.yaml) "
+                     "has not landed yet: train one (scripts/train.py) or give --model M.yaml");
+  const fs::path out = a.out.empty() ? fs::path(defaultLogDir("demo")) : fs::path(a.out);
+  if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))
+    throw InputError(out.string() + ": exists and is not empty; give a new --out DIR");
+  fs::create_directories(out);
+  const fs::path log = out / "demo.log";
+  const std::string world = (out / "world.ot").string(), route = (out / "route.yaml").string();
+  const std::string map = (out / "map").string(), seed = std::to_string(a.seed);
+  auto say = [&](const std::string& s) {
+    if (!a.json) std::fprintf(stderr, "demo: %s\n", s.c_str());
+  };
+  say("world: an office, seed " + seed);
+  runSelf({"sim", "world", "generate", "--style", "office", "--seed", seed, "--size", "12x10",
+           "--out", world},
+          log, "world generation");
+  say("route: a scripted teach traversal of about " + std::to_string(int(a.length)) + " m");
+  bool routed = false;
+  for (int k = 0; k < 10 && !routed; ++k) {
+    try {
+      runSelf({"sim", "world", "route", "--world", world, "--robot", "locobot", "--length",
+               std::to_string(a.length), "--seed", std::to_string(a.seed + k), "--out", route},
+              log, "route planning");
+      routed = true;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  if (!routed)
+    throw std::runtime_error("demo: no route found in the world (see " + log.string() + ")");
+  say("record: the LoCoBot drives the route (gnm map record)");
+  runSelf({"map", "record", "--robot", "locobot", "--sim", world, "--teleop", "path:" + route,
+           "--out", map, "--dt", "1"},
+          log, "recording");
+  say("prune and link with " + model);
+  runSelf({"map", "prune", map, "--model", model}, log, "pruning");
+  runSelf({"map", "link", map, "--model", model}, log, "linking");
+  // The goal image: the last frame the teach traversal saved.
+  const fs::path images = fs::path(map) / "images";
+  fs::path last;
+  for (const auto& e : fs::directory_iterator(images))
+    if (e.path().extension() == ".png" && (last.empty() || e.path() > last)) last = e.path();
+  if (last.empty()) throw std::runtime_error("demo: the recording saved no images");
+  const fs::path goal = out / "goal.png";
+  fs::copy_file(last, goal);
+  const TeleopPath path = TeleopPath::load(route);
+
+  say("navigate: from the route's start to the goal image");
+  NavigateArgs n;
+  n.map = map;
+  n.robot = "locobot";
+  n.image = goal.string();
+  n.world = world;
+  n.model = model;
+  n.seed = a.seed;
+  n.time_limit = a.time_limit;
+  n.json = a.json;
+  n.log = (out / "run").string();
+  if (path.start) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f", path.start->x(), path.start->y(),
+                  path.start->yaw());
+    n.start = buf;
+  }
+  const int rc = navigate(ctx, n);
+  runSelf({"run", "show", n.log, "--out", (out / "run.png").string()}, log, "drawing the run");
+  // Ground truth, for the printed score only: how far the robot ended from the route's end.
+  const RunLogData d = RunLog::read(n.log);
+  double miss = -1;
+  if (!d.steps.empty() && d.steps.back().true_pose && !path.waypoints.empty())
+    miss = (d.steps.back().true_pose->translation() - path.waypoints.back()).norm();
+  // Success as the evaluation counts it: the navigator stopped at the goal and the robot is
+  // truly near the goal pose.
+  const bool navigator_reached = rc == 0;
+  const bool success = navigator_reached && miss >= 0 && miss <= kDemoSuccessRadius;
+  if (a.json) {
+    JsonWriter j;
+    j.beginObject().field("event", "demo").field("success", success);
+    j.field("navigator_reached", navigator_reached).field("final_distance_m", miss);
+    j.field("success_radius_m", kDemoSuccessRadius).field("out", out.string()).endObject();
+    ctx.out << j.str() << "\n";
+  } else {
+    ctx.out << "demo: "
+            << (success             ? "SUCCESS, the robot got to the goal"
+                : navigator_reached ? "FAILED: the navigator stopped, but not at the goal"
+                                    : "FAILED: the robot did not get to the goal");
+    if (miss >= 0)
+      ctx.out << std::fixed << std::setprecision(2) << " (ended " << miss
+              << " m from the goal pose; success within " << kDemoSuccessRadius << " m)";
+    ctx.out << "\n  picture " << (out / "run.png").string() << "\n  files   " << out.string()
+            << " (world.ot, route.yaml, map/, goal.png, run/, demo.log)\n";
+  }
+  return success ? 0 : 1;
+}
 }  // namespace
 
 void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
@@ -256,6 +396,22 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
                   "Run log directory (new or empty; default gnm-runs/navigate-TIME)");
   cmd->add_flag("--log-frames", o->log_frames, "Also save every camera frame into the log");
   cmd->callback([&ctx, o] { ctx.run = [&ctx, o] { return navigate(ctx, *o); }; });
+
+  // gnm demo
+  auto d = std::make_shared<DemoArgs>();
+  auto* demo_cmd = app.add_subcommand(
+      "demo",
+      "The whole loop in the simulator on shipped defaults: world, scripted LoCoBot recording, "
+      "prune + link, navigation to the goal image, result and picture; exit 0 when it got there");
+  demo_cmd->add_option("--out", d->out, "Folder for everything (new; default gnm-runs/demo-TIME)");
+  demo_cmd->add_option("--model", d->model,
+                       "Model bundle (default: the shipped examples/models/gnm_sim.yaml)");
+  demo_cmd->add_option("--seed", d->seed, "World and route seed")->capture_default_str();
+  demo_cmd->add_option("--length", d->length, "Route length (m)")->capture_default_str();
+  demo_cmd->add_option("--time-limit", d->time_limit, "Navigation time limit (robot seconds)")
+      ->capture_default_str();
+  demo_cmd->add_flag("--json", d->json, "JSON events on stdout");
+  demo_cmd->callback([&ctx, d] { ctx.run = [&ctx, d] { return demo(ctx, *d); }; });
 }
 
 }  // namespace gnm::cli
