@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tests/e2e/map_test_bundle.h"
 #include "tests/support/run_gnm.h"
 
 namespace gnm::test {
@@ -15,31 +16,6 @@ bool has(const std::string& s, const std::string& what) {
   return s.find(what) != std::string::npos;
 }
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-// A small random GNM bundle (width 0.25), exported once per build tree and kept; remade when the
-// export script is newer than it. Made in a scratch folder and renamed, so parallel tests never
-// see half of one.
-std::string bundle() {
-  const fs::path dir = fs::path(GNM_TEST_TMP) / "map_model_bundle";
-  const fs::path yaml = dir / "gnm_random.yaml";
-  const fs::path script = sourcePath("scripts/export_gnm.py");
-  if (fs::exists(yaml) && fs::last_write_time(yaml) >= fs::last_write_time(script))
-    return yaml.string();
-  const fs::path scratch =
-      fs::path(GNM_TEST_TMP) / ("map_model_bundle.tmp" + std::to_string(getpid()));
-  fs::remove_all(scratch);
-  fs::create_directories(scratch);
-  const std::string py = shellQuote(GNM_PYTHON);
-  const RunResult r = runCommand(
-      py + " " + shellQuote(sourcePath("scripts/make_authors_checkpoint.py")) + " --out " +
-      shellQuote((scratch / "gnm_random.pth").string()) + " --seed 11 && " + py + " " +
-      shellQuote(script.string()) + " " + shellQuote((scratch / "gnm_random.pth").string()) +
-      " --out " + shellQuote((scratch / "gnm_random").string()));
-  EXPECT_EQ(r.exit_code, 0) << r.out;
-  fs::remove_all(dir);
-  fs::rename(scratch, dir);
-  return yaml.string();
-}
 
 fs::path texturedMap(const std::string& name, int n) {
   const auto dir = tempDir(name);
@@ -57,7 +33,7 @@ fs::path texturedMap(const std::string& name, int n) {
 }
 
 TEST(MapModel, PruneKeepsNamedNodesAndEndsThenLinkAddsScoredEdges) {
-  const std::string model = bundle();
+  const std::string model = randomGnmBundle();
   const auto map = texturedMap("map_model_prune_link", 12).string();
   ASSERT_EQ(runGnm({"map", "edit", map, "-c", "name 5 door; save"}).exit_code, 0);
   // A threshold above anything the network predicts: every unnamed interior node is redundant.
