@@ -30,11 +30,14 @@ struct Scene {
   std::string start;
 };
 
-// A small world, a 4 m route and a map recorded along it (node 20 named "door"), made once.
+// A small world, a 4 m route and a map recorded along it (node 5 named "door"), made once.
 const Scene& scene() {
   static Scene s = [] {
     Scene out;
-    out.dir = tempDir("navigate_scene");
+    // One scene per test process: ctest runs every test in its own process, in parallel.
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    out.dir = tempDir(std::string("navigate_scene_") + (info ? info->test_suite_name() : "") + "_" +
+                      (info ? info->name() : "main"));
     out.world = out.dir / "w.ot";
     out.route = out.dir / "route.yaml";
     out.map = out.dir / "map";
@@ -100,10 +103,10 @@ TEST(NavigateCli, StopsOnTheTimeLimitAndExits1) {
   const auto dir = tempDir("navigate_time_limit");
   // 1 s of robot time is less than the 1.25 s the context needs at 4 Hz: it cannot get there.
   auto args = navArgs(dir / "log", "1");
-  args.insert(args.end(), {"--node", "20"});
+  args.insert(args.end(), {"--node", "12"});
   const RunResult r = runGnm(args);
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(has(r.out, "did not reach node 20: time_limit")) << r.out;
+  EXPECT_TRUE(has(r.out, "did not reach node 12: time_limit")) << r.out;
   const RunLogData d = RunLog::read(dir / "log");
   EXPECT_EQ(d.meta.outcome, "time_limit");
   EXPECT_EQ(d.events.back().kind, "time_limit");
@@ -157,7 +160,7 @@ TEST(NavigateCli, ImageGoalIsLocalisedInTheMap) {
 TEST(NavigateCli, CtrlCStopsWritesTheLogAndExits) {
   const auto dir = tempDir("navigate_sigint");
   auto args = navArgs(dir / "log", "0");  // no time limit: only Ctrl-C ends it
-  args.insert(args.end(), {"--node", "24", "--realtime", "--allow-collisions"});
+  args.insert(args.end(), {"--node", "15", "--realtime", "--allow-collisions"});
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = open((dir / "out.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -221,7 +224,7 @@ TEST(MissionCli, BadMissionFilesNameFileAndLine) {
 TEST(MissionCli, RunsStepsWithSkipRetryAndAbort) {
   const auto dir = tempDir("mission_run");
   writeFile(dir / "m.yaml", missionText("  - wait: 0.5\n"
-                                        "  - go: {node: 20}\n"  // 1 s: cannot get there
+                                        "  - go: {node: 12}\n"  // 1 s: cannot get there
                                         "  - repeat: 2\n"
                                         "    steps:\n"
                                         "      - go: {name: door}\n"
@@ -233,7 +236,7 @@ TEST(MissionCli, RunsStepsWithSkipRetryAndAbort) {
   r = runGnm({"mission", "run", (dir / "m.yaml").string(), "--log", (dir / "log").string()});
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_TRUE(has(r.out, "steps[0] wait 0.5 s: ok")) << r.out;
-  EXPECT_TRUE(has(r.out, "steps[1] go node 20: FAILED, skipped")) << r.out;
+  EXPECT_TRUE(has(r.out, "steps[1] go node 12: FAILED, skipped")) << r.out;
   // retry 1: two attempts, then the mission aborts before the last wait
   EXPECT_TRUE(has(r.out, "steps[2].steps[0]#1 go name door: FAILED (time_limit, 2 attempts"))
       << r.out;
