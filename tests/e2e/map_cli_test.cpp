@@ -201,5 +201,24 @@ TEST(MapCli, ImportRejectsAGappedFolder) {
   EXPECT_FALSE(fs::exists(dir / "map"));
 }
 
+TEST(MapCli, InteractiveShellCompletesWithTabAndKeepsHistory) {
+  if (runCommand("command -v script").exit_code != 0) GTEST_SKIP() << "no `script` to give a pty";
+  const auto map = importedMap("map_cli_interactive").string();
+  const auto home = fs::path(map).parent_path() / "home";
+  fs::create_directories(home);
+  // A terminal session: Tab completes the name typed so far; quit refuses unsaved changes.
+  const RunResult r = runCommand(
+      "printf 'name 4 hall\\nplan 0 ha\\t\\nquit\\nsave\\nquit\\n' | HOME=" +
+      shellQuote(home.string()) + " timeout 20 script -qec " +
+      shellQuote(shellQuote(GNM_BINARY) + " map edit " + shellQuote(map)) + " /dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "node 4 named hall")) << r.out;
+  EXPECT_TRUE(has(r.out, "path 0 -> 4: 5 nodes")) << r.out;
+  EXPECT_TRUE(has(r.out, "error: unsaved changes")) << r.out;
+  EXPECT_TRUE(has(r.out, "saved 8 nodes")) << r.out;
+  EXPECT_TRUE(fs::exists(home / ".gnm_map_history"));
+  EXPECT_EQ(runGnm({"plan", map, "--from", "hall", "--to", "5"}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace gnm::test
