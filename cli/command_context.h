@@ -17,6 +17,7 @@ struct CommandContext {
 
 // Each command group registers its subcommands here; one file per group (cli/<group>_commands.cpp).
 void registerRobotsCommands(CLI::App& app, CommandContext& ctx);
+void registerSimCommands(CLI::App& app, CommandContext& ctx);
 void registerMapCommands(CLI::App& app, CommandContext& ctx);
 void registerPlanCommands(CLI::App& app, CommandContext& ctx);
 void registerModelCommands(CLI::App& app, CommandContext& ctx);

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
 
   gnm::cli::CommandContext ctx;
   gnm::cli::registerRobotsCommands(app, ctx);
+  gnm::cli::registerSimCommands(app, ctx);
   gnm::cli::registerMapCommands(app, ctx);
   gnm::cli::registerPlanCommands(app, ctx);
   gnm::cli::registerModelCommands(app, ctx);
