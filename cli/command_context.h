@@ -21,6 +21,7 @@ void registerSimCommands(CLI::App& app, CommandContext& ctx);
 void registerMapCommands(CLI::App& app, CommandContext& ctx);
 void registerPlanCommands(CLI::App& app, CommandContext& ctx);
 void registerModelCommands(CLI::App& app, CommandContext& ctx);
+void registerDatasetCommands(CLI::App& app, CommandContext& ctx);
 void registerNavigateCommands(CLI::App& app, CommandContext& ctx);
 void registerMissionCommands(CLI::App& app, CommandContext& ctx);
 void registerRunCommands(CLI::App& app, CommandContext& ctx);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   gnm::cli::registerMapCommands(app, ctx);
   gnm::cli::registerPlanCommands(app, ctx);
   gnm::cli::registerModelCommands(app, ctx);
+  gnm::cli::registerDatasetCommands(app, ctx);
   gnm::cli::registerNavigateCommands(app, ctx);
   gnm::cli::registerMissionCommands(app, ctx);
   gnm::cli::registerRunCommands(app, ctx);

@@ -40,3 +40,13 @@ foreach(room core robots mapping)
 endforeach()
 gnm_test_folder(policy unit gnm_model)
 gnm_test_folder(e2e e2e gnm_model)
+
+# The Python tools (checkpoint conversion and export, dataset loader, training pipeline) have
+# their own self-tests; they run with the rest of the suite (label "python").
+add_test(NAME python_export COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/test_export.py)
+add_test(NAME python_dataset COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_gnm_dataset.py)
+add_test(NAME python_train_pipeline
+         COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_train_pipeline.py
+                 --workdir ${CMAKE_BINARY_DIR}/test-tmp/train_pipeline)
+set_tests_properties(python_export python_dataset python_train_pipeline
+                     PROPERTIES LABELS python TIMEOUT 900)

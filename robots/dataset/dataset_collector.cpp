@@ -1,0 +1,372 @@
+#include "robots/dataset/dataset_collector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <set>
+#include <yaml-cpp/yaml.h>
+
+#include "core/errors.h"
+#include "robots/dataset/numpy_pickle.h"
+#include "robots/sim/renderer.h"
+#include "robots/sim/route_planner.h"
+#include "robots/sim/sim_robot.h"
+#include "robots/sim/world.h"
+#include "robots/sim/world_generator.h"
+#include "robots/teleop/path_teleop.h"
+#include "robots/teleop/teleop_path.h"
+
+namespace fs = std::filesystem;
+
+namespace gnm {
+namespace {
+
+constexpr const char* kSidecar = "gnm_traj.yaml";  // per trajectory: frames and path length
+constexpr int kLegsPerExploration = 3;
+constexpr int kEndpointTries = 40;
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdULL;
+  x ^= x >> 33;
+  return x;
+}
+
+std::uint64_t hashString(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+struct Job {
+  std::string world;  // file
+  std::string world_name;
+  const RobotConfig* robot;
+  int index;
+  bool test;
+  std::string name;
+  std::uint64_t seed;
+};
+
+struct TrajectoryResult {
+  int frames = 0;
+  double length = 0;  // metres between consecutive samples, summed
+};
+
+// A random free point at least `radius` from obstacles, or nullopt.
+std::optional<Eigen::Vector2d> randomFreePoint(const sim::OccupancyMap& map, double radius,
+                                               std::mt19937_64& rng, const sim::WorldBounds& b) {
+  std::uniform_real_distribution<double> ux(b.min_x, b.max_x), uy(b.min_y, b.max_y);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    if (map.discFree(x, y, radius)) return Eigen::Vector2d(x, y);
+  }
+  return std::nullopt;
+}
+
+// The route a scripted operator drives: one goal-directed leg, or an exploration of several
+// legs between random places (sharper turns where the legs meet).
+std::optional<sim::Route> planRoute(const sim::RoutePlanner& planner, const sim::World& world,
+                                    const RobotConfig& robot, const CollectOptions& o,
+                                    std::mt19937_64& rng, bool explore) {
+  const double margin = 0.05;
+  const double radius = robot.geometry.radius + margin + 0.05;
+  if (!explore) {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      sim::RouteRequest req;
+      req.length = o.route_length;
+      req.seed = rng();
+      req.margin = margin;
+      try {
+        return planner.plan(req);
+      } catch (const std::exception&) {
+      }
+    }
+    return std::nullopt;
+  }
+  const auto bounds = world.bounds();
+  std::optional<Eigen::Vector2d> from = randomFreePoint(planner.map(), radius, rng, bounds);
+  if (!from) return std::nullopt;
+  sim::Route all;
+  const double leg = o.route_length / kLegsPerExploration;
+  for (int l = 0; l < kLegsPerExploration; ++l) {
+    bool ok = false;
+    for (int t = 0; t < kEndpointTries && !ok; ++t) {
+      auto to = randomFreePoint(planner.map(), radius, rng, bounds);
+      if (!to || (*to - *from).norm() < 0.5 * leg || (*to - *from).norm() > 2.0 * leg) continue;
+      sim::RouteRequest req;
+      req.from = *from;
+      req.to = *to;
+      req.seed = rng();
+      req.margin = margin;
+      try {
+        const sim::Route r = planner.plan(req);
+        if (all.waypoints.empty()) {
+          all = r;
+        } else {
+          all.waypoints.insert(all.waypoints.end(), r.waypoints.begin() + 1, r.waypoints.end());
+          all.length += r.length;
+        }
+        from = *to;
+        ok = true;
+      } catch (const std::exception&) {
+      }
+    }
+    if (!ok) break;
+  }
+  if (all.waypoints.size() < 2) return std::nullopt;
+  return all;
+}
+
+TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& world,
+                       const sim::RoutePlanner& planner, const CollectOptions& o,
+                       const fs::path& dir) {
+  std::mt19937_64 rng(job.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const RobotConfig& robot = *job.robot;
+  const bool explore = unit(rng) < o.exploration_fraction;
+  const auto route = planRoute(planner, *world, robot, o, rng, explore);
+  if (!route) return {};
+
+  TeleopPath path;
+  path.world = job.world_name;
+  path.robot = robot.name;
+  path.waypoints = route->waypoints;
+  const double speed = robot.max_v * (0.6 + 0.4 * unit(rng));
+  path.speed = speed;
+  // Short lookaheads track tightly (sharp turns); long ones cut corners smoothly.
+  path.lookahead = std::clamp(speed * (1.0 + 2.0 * unit(rng)), 0.3, 2.5);
+  if (robot.drive == DriveType::kAckermann) path.lookahead = std::max(path.lookahead, robot.geometry.wheelbase * 1.5);
+
+  sim::SimOptions sim_options;
+  sim_options.world = world;
+  Eigen::Vector2d d = route->waypoints[1] - route->waypoints[0];
+  sim_options.start = Pose2(route->waypoints[0].x(), route->waypoints[0].y(), std::atan2(d.y(), d.x()));
+  sim_options.seed = job.seed;
+  sim_options.realtime = false;
+  sim_options.render.threads = 2;
+  sim::SimRobot sim(robot, sim_options);
+  sim.start();
+  PathTeleop teleop(path, robot, [&sim] { return sim.truePose(); });
+
+  std::vector<double> xy, yaw;
+  const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality};
+  TrajectoryResult result;
+  Pose2 last;
+  while (sim.trueTime() <= o.max_seconds) {
+    const auto frame = sim.nextFrame(1.0);
+    if (!frame) break;  // (dropped frames are off in data collection)
+    bool collided = false;
+    for (const auto& e : sim.pollEvents()) collided |= e.kind == RobotEvent::Kind::kCollision;
+    if (collided) break;
+    const Pose2 pose = sim.truePose();
+    if (!cv::imwrite((dir / (std::to_string(result.frames) + ".jpg")).string(), frame->image, jpeg))
+      throw std::runtime_error("cannot write frames under " + dir.string());
+    xy.push_back(pose.x());
+    xy.push_back(pose.y());
+    yaw.push_back(pose.yaw());
+    if (result.frames > 0) result.length += last.distanceTo(pose);
+    last = pose;
+    ++result.frames;
+    const auto cmd = teleop.next(*frame);
+    if (!cmd) break;
+    sim.command(*cmd);
+  }
+  sim.stop();
+  writeNumpyPickle((dir / "traj_data.pkl").string(),
+                   {{"position", {{static_cast<size_t>(result.frames), 2}, xy}},
+                    {"yaw", {{static_cast<size_t>(result.frames)}, yaw}}});
+  return result;
+}
+
+void writeLines(const fs::path& file, const std::vector<std::string>& lines) {
+  fs::create_directories(file.parent_path());
+  std::ofstream out(file);
+  for (const auto& l : lines) out << l << "\n";
+}
+
+}  // namespace
+
+DatasetCollector::DatasetCollector(CollectOptions options) : options_(std::move(options)) {}
+
+void DatasetCollector::validate() {
+  if (options_.out.empty()) throw InputError("--out: give a folder for the dataset");
+  if (options_.robots.empty()) throw InputError("--robots: give at least one robot");
+  if (options_.world_files.empty() && options_.generate <= 0)
+    throw InputError("give --worlds W.ot ... or --generate N (or both)");
+  if (options_.trajectories < 1) throw InputError("--trajectories must be at least 1");
+  if (!(options_.route_length > 0)) throw InputError("--length must be > 0 metres");
+  if (options_.test_fraction < 0 || options_.test_fraction >= 1)
+    throw InputError("--test-fraction must be in [0, 1)");
+  std::set<std::string> names;
+  for (const auto& r : options_.robots) {
+    sim::Renderer::checkSupported(r.camera, r.file.empty() ? r.name : r.file);
+    if (!names.insert(r.name).second)
+      throw InputError("robot '" + r.name + "' is given twice; each robot is one dataset");
+  }
+  for (const auto& s : options_.styles) sim::parseWorldStyle(s);
+  for (const auto& w : options_.world_files) sim::World::load(w);  // InputError names the file
+}
+
+CollectSummary DatasetCollector::run(const std::function<void(const CollectProgress&)>& progress) {
+  validate();
+  const fs::path out = options_.out;
+  fs::create_directories(out);
+  worlds_ = options_.world_files;
+  std::vector<std::string> styles = options_.styles.empty() ? sim::worldStyleNames() : options_.styles;
+  for (int i = 0; i < options_.generate; ++i) {
+    const std::string style = styles[i % styles.size()];
+    char name[64];
+    std::snprintf(name, sizeof name, "world_%03d_%s.ot", i, style.c_str());
+    const fs::path file = out / "worlds" / name;
+    if (!fs::exists(file)) {
+      fs::create_directories(file.parent_path());
+      sim::GeneratorOptions g;
+      g.style = sim::parseWorldStyle(style);
+      g.seed = mix(options_.seed, 1000 + i);
+      if (options_.world_size > 0) g.width = g.depth = options_.world_size;
+      const fs::path tmp = file.string() + ".partial.ot";
+      sim::generateWorld(g).save(tmp.string());
+      fs::rename(tmp, file);
+    }
+    worlds_.push_back(file.string());
+  }
+  // The last worlds of the list are held out (generated worlds cycle through the styles, so the
+  // test worlds cover several styles).
+  const int n_test = options_.test_fraction > 0
+                         ? std::max(1, static_cast<int>(std::lround(worlds_.size() * options_.test_fraction)))
+                         : 0;
+  if (n_test >= static_cast<int>(worlds_.size()) && options_.test_fraction > 0)
+    throw InputError("holding out " + std::to_string(n_test) + " of " + std::to_string(worlds_.size()) +
+                     " worlds leaves none to train on: give more worlds or a smaller --test-fraction");
+  CollectSummary summary;
+  std::vector<Job> jobs;
+  for (size_t w = 0; w < worlds_.size(); ++w) {
+    const bool test = static_cast<int>(w) >= static_cast<int>(worlds_.size()) - n_test;
+    const std::string world_name = fs::path(worlds_[w]).stem().string();
+    (test ? summary.test_worlds : summary.train_worlds).push_back(world_name);
+    for (const auto& robot : options_.robots)
+      for (int k = 0; k < options_.trajectories; ++k) {
+        char name[256];
+        std::snprintf(name, sizeof name, "%s_%s_%03d", world_name.c_str(), robot.name.c_str(), k);
+        jobs.push_back({worlds_[w], world_name, &robot, k, test, name,
+                        mix(mix(options_.seed, hashString(world_name)), mix(hashString(robot.name), k))});
+      }
+  }
+
+  struct Tally {
+    std::vector<std::string> train, test;
+    long long frames = 0;
+    double length = 0;
+    long long steps = 0;
+  };
+  std::map<std::string, Tally> tally;
+  CollectProgress p;
+  p.total = static_cast<int>(jobs.size());
+  std::shared_ptr<const sim::World> world;
+  std::string world_file;
+  std::map<std::string, std::unique_ptr<sim::RoutePlanner>> planners;  // per robot, this world
+  for (const Job& job : jobs) {
+    const fs::path dir = out / job.robot->name / job.name;
+    p.current = job.name;
+    TrajectoryResult result;
+    bool have = false;
+    if (fs::exists(dir / kSidecar)) {  // finished by an earlier run
+      const YAML::Node s = YAML::LoadFile((dir / kSidecar).string());
+      result.frames = s["frames"].as<int>();
+      result.length = s["length"].as<double>();
+      have = true;
+      ++p.skipped;
+      ++summary.resumed;
+    } else {
+      if (world_file != job.world) {
+        world = sim::World::loadShared(job.world);
+        world_file = job.world;
+        planners.clear();
+      }
+      auto& planner = planners[job.robot->name];
+      if (!planner) planner = std::make_unique<sim::RoutePlanner>(*world, *job.robot);
+      const fs::path tmp = dir.string() + ".partial";
+      fs::remove_all(tmp);
+      fs::create_directories(tmp);
+      result = drive(job, world, *planner, options_, tmp);
+      if (result.frames >= options_.min_frames) {
+        YAML::Emitter e;
+        e << YAML::BeginMap << YAML::Key << "frames" << YAML::Value << result.frames << YAML::Key
+          << "length" << YAML::Value << result.length << YAML::Key << "world" << YAML::Value
+          << job.world_name << YAML::Key << "robot" << YAML::Value << job.robot->name << YAML::Key
+          << "seed" << YAML::Value << job.seed << YAML::EndMap;
+        std::ofstream(tmp / kSidecar) << e.c_str() << "\n";
+        fs::remove_all(dir);
+        fs::rename(tmp, dir);
+        have = true;
+      } else {
+        fs::remove_all(tmp);
+        ++p.dropped;
+        ++summary.dropped;
+      }
+    }
+    if (have) {
+      Tally& t = tally[job.robot->name];
+      (job.test ? t.test : t.train).push_back(job.name);
+      t.frames += result.frames;
+      t.length += result.length;
+      t.steps += result.frames - 1;
+      p.frames += result.frames;
+      ++summary.trajectories;
+    }
+    ++p.done;
+    if (progress) progress(p);
+  }
+
+  YAML::Emitter cfg;
+  cfg << YAML::Comment("written by gnm dataset collect: one dataset per robot, authors' format");
+  cfg << YAML::BeginMap << YAML::Key << "datasets" << YAML::Value << YAML::BeginMap;
+  for (const auto& robot : options_.robots) {
+    const Tally& t = tally[robot.name];
+    if (t.train.empty() && t.test.empty()) {
+      summary.empty_datasets.push_back(robot.name);  // no usable trajectory: not a dataset
+      continue;
+    }
+    CollectSummary::Dataset d;
+    d.name = robot.name;
+    d.train = static_cast<int>(t.train.size());
+    d.test = static_cast<int>(t.test.size());
+    d.frames = t.frames;
+    d.metric_waypoint_spacing = t.steps > 0 ? t.length / t.steps : 0.0;
+    summary.datasets.push_back(d);
+    writeLines(out / "splits" / robot.name / "train" / "traj_names.txt", t.train);
+    writeLines(out / "splits" / robot.name / "test" / "traj_names.txt", t.test);
+    cfg << YAML::Key << robot.name << YAML::Value << YAML::BeginMap;
+    cfg << YAML::Key << "data_folder" << YAML::Value << (out / robot.name).string();
+    cfg << YAML::Key << "metric_waypoint_spacing" << YAML::Value << d.metric_waypoint_spacing;
+    cfg << YAML::Key << "frame_rate" << YAML::Value << robot.frame_rate;
+    cfg << YAML::Key << "robot" << YAML::Value << (robot.file.empty() ? robot.name : robot.file);
+    cfg << YAML::Key << "drive" << YAML::Value << toString(robot.drive);
+    cfg << YAML::Key << "max_v" << YAML::Value << robot.max_v;
+    cfg << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "model" << YAML::Value << toString(robot.camera.model) << YAML::Key << "fov_deg"
+        << YAML::Value << robot.camera.fov_deg << YAML::Key << "mount_height" << YAML::Value
+        << robot.camera.mount_height << YAML::Key << "width" << YAML::Value << robot.camera.width
+        << YAML::Key << "height" << YAML::Value << robot.camera.height << YAML::EndMap;
+    cfg << YAML::Key << "trajectories" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "train" << YAML::Value << d.train << YAML::Key << "test" << YAML::Value << d.test
+        << YAML::EndMap;
+    cfg << YAML::Key << "frames" << YAML::Value << d.frames << YAML::EndMap;
+  }
+  cfg << YAML::EndMap;
+  cfg << YAML::Key << "train_worlds" << YAML::Value << YAML::Flow << summary.train_worlds;
+  cfg << YAML::Key << "test_worlds" << YAML::Value << YAML::Flow << summary.test_worlds;
+  cfg << YAML::Key << "seed" << YAML::Value << options_.seed << YAML::EndMap;
+  std::ofstream(out / "data_config.yaml") << cfg.c_str() << "\n";
+  summary.frames = p.frames;
+  return summary;
+}
+
+}  // namespace gnm

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "robots/robot_config.h"
+
+namespace gnm {
+
+// What `gnm dataset collect` makes: simulated robots driven by the scripted teleoperator along
+// collision-free routes through many worlds, written in the authors' GNM dataset format:
+//
+//   OUT/<robot>/<trajectory>/{0.jpg, 1.jpg, ..., traj_data.pkl}
+//        traj_data.pkl: {"position": float64 [T, 2] (world x, y, m), "yaw": float64 [T] (rad)}
+//   OUT/splits/<robot>/{train,test}/traj_names.txt   one trajectory folder name a line
+//   OUT/data_config.yaml                              per dataset: metric_waypoint_spacing, ...
+//   OUT/worlds/*.ot                                   the generated worlds (with --generate)
+//
+// One dataset per robot (embodiment), as the authors keep one per platform. Whole worlds are
+// held out: every trajectory of a test world is in the test split, none in train. Trajectories
+// are named and seeded by (world, robot, index), so a second run skips the finished ones and
+// makes exactly the ones that are missing (resumable).
+struct CollectOptions {
+  std::vector<std::string> world_files;  // existing worlds
+  int generate = 0;                      // and this many generated ones
+  std::vector<std::string> styles;       // styles to cycle through (empty: all)
+  double world_size = 0;                 // metres per side of generated worlds (0: style default)
+  std::vector<RobotConfig> robots;
+  std::string out;
+  int trajectories = 4;          // per world and robot
+  double route_length = 15.0;    // metres per trajectory (goal-directed; exploration chains legs)
+  double exploration_fraction = 0.5;  // share of trajectories that wander through several legs
+  double test_fraction = 0.2;    // share of the worlds held out for the test split
+  double max_seconds = 300.0;    // simulated seconds per trajectory at most
+  int min_frames = 20;           // shorter trajectories are dropped (context + horizon + margin)
+  std::uint64_t seed = 1;
+  int jpeg_quality = 90;
+};
+
+struct CollectProgress {
+  int done = 0, total = 0, skipped = 0, dropped = 0;
+  long long frames = 0;
+  std::string current;
+};
+
+struct CollectSummary {
+  int trajectories = 0, resumed = 0, dropped = 0;
+  long long frames = 0;
+  std::vector<std::string> train_worlds, test_worlds;
+  struct Dataset {
+    std::string name;
+    int train = 0, test = 0;
+    long long frames = 0;
+    double metric_waypoint_spacing = 0;
+  };
+  std::vector<Dataset> datasets;
+  std::vector<std::string> empty_datasets;  // robots none of whose trajectories could be used
+};
+
+class DatasetCollector {
+ public:
+  explicit DatasetCollector(CollectOptions options);
+  // Checks every world and robot before anything is driven (InputError naming the bad one).
+  void validate();
+  CollectSummary run(const std::function<void(const CollectProgress&)>& progress = {});
+
+ private:
+  CollectOptions options_;
+  std::vector<std::string> worlds_;  // resolved world files
+};
+
+}  // namespace gnm

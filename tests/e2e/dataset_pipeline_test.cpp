@@ -1,0 +1,93 @@
+// The training pipeline at toy size, through the real tools: `gnm dataset collect` in the
+// simulator, scripts/train.py for a few steps, export, and the C++ runtime loading the result.
+// It checks that the pipeline works, not how good the model is.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/support/run_gnm.h"
+
+namespace gnm::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+int countLines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+TEST(DatasetPipeline, CollectTrainExportAndLoadInTheRuntime) {
+  const fs::path dir = tempDir("dataset_pipeline");
+  const fs::path data = dir / "data";
+  const std::vector<std::string> collect = {
+      "dataset", "collect", "--generate", "3", "--world-size", "10", "--robots", "vizbot,rc_car",
+      "--out", data.string(), "--trajectories", "1", "--length", "8", "--test-fraction", "0.34",
+      "--seed", "3"};
+  auto r = runGnm(collect);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+
+  // The authors' format: per trajectory frames + traj_data.pkl, split files, data config.
+  ASSERT_TRUE(fs::exists(data / "data_config.yaml"));
+  int trajectories = 0;
+  for (const char* robot : {"vizbot", "rc_car"}) {
+    const int train = countLines(data / "splits" / robot / "train" / "traj_names.txt");
+    const int test = countLines(data / "splits" / robot / "test" / "traj_names.txt");
+    trajectories += train + test;
+    std::ifstream names(data / "splits" / robot / "train" / "traj_names.txt");
+    for (std::string name; std::getline(names, name);) {
+      EXPECT_TRUE(fs::exists(data / robot / name / "traj_data.pkl")) << name;
+      EXPECT_TRUE(fs::exists(data / robot / name / "0.jpg")) << name;
+      EXPECT_EQ(name.find("world_002"), std::string::npos) << "the held-out world is in train";
+    }
+  }
+  ASSERT_GE(trajectories, 3);
+  const std::string check =
+      "import pickle, numpy as np, yaml, sys\n"
+      "cfg = yaml.safe_load(open(sys.argv[1] + '/data_config.yaml'))\n"
+      "for name, d in cfg['datasets'].items():\n"
+      "    assert d['metric_waypoint_spacing'] > 0, name\n"
+      "    for t in open(sys.argv[1] + '/splits/' + name + '/train/traj_names.txt').read().split():\n"
+      "        p = pickle.load(open(sys.argv[1] + '/' + name + '/' + t + '/traj_data.pkl', 'rb'))\n"
+      "        assert p['position'].shape[1] == 2 and p['yaw'].shape == (p['position'].shape[0],)\n"
+      "print('dataset ok')\n";
+  writeFile(dir / "check.py", check);
+  r = runCommand(shellQuote(GNM_PYTHON) + " " + (dir / "check.py").string() + " " + data.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  // Running collect again resumes: nothing is driven twice.
+  r = runGnm(collect);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(std::to_string(trajectories) + " from an earlier run"), std::string::npos)
+      << r.out;
+
+  r = runCommand(shellQuote(GNM_PYTHON) + " " + shellQuote(sourcePath("scripts/train.py")) +
+                 " --data " + data.string() + " --out-dir " + (dir / "run").string() +
+                 " --width 0.25 --last-channel 64 --encoding-size 32 --steps 3 --batch 8" +
+                 " --threads 1 --on-bad-data skip");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  r = runGnm({"model", "check", (dir / "run" / "gnm.yaml").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+}
+
+TEST(DatasetPipeline, CollectRefusesBadWorldsAndRobotsBeforeDriving) {
+  const fs::path dir = tempDir("dataset_bad");
+  writeFile(dir / "broken.ot", "not an octree");
+  auto r = runGnm({"dataset", "collect", "--worlds", (dir / "broken.ot").string(), "--robots",
+                   "locobot", "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("broken.ot"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "locobot"));
+  r = runGnm({"dataset", "collect", "--generate", "2", "--robots", "no_such_robot", "--out",
+              (dir / "out2").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("no_such_robot"), std::string::npos) << r.out;
+  r = runGnm({"dataset", "collect", "--robots", "locobot", "--out", (dir / "out3").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
+}  // namespace
+}  // namespace gnm::test
