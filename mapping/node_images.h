@@ -16,7 +16,8 @@ namespace gnm {
 // stay in memory. A missing or unreadable file is an InputError naming it.
 class NodeImages {
  public:
-  static constexpr std::size_t kDefaultCapacity = 4096;
+  // About 115 MB of 160x120 frames.
+  static constexpr std::size_t kDefaultCapacity = 2048;
 
   // `map_dir` may be empty for an in-memory map.
   explicit NodeImages(std::filesystem::path map_dir = {}, std::size_t capacity = kDefaultCapacity);

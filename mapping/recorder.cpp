@@ -63,16 +63,15 @@ bool Recorder::addFrame(const Frame& frame) {
   }
   bool take = false;
   last_gap_.reset();
-  if (model_ && !node_context_.empty() && (options_.max_gap || options_.dt)) {
-    // Scored every frame only when the gap decides; with dt alone, once per node below.
-    if (options_.max_gap) {
-      const auto d = model_->distances(node_context_, {frame.image});
-      if (d.size() != 1)
-        throw std::runtime_error("model " + model_->name() + " returned no distance");
-      last_gap_ = d[0];
-      status_.gap = d[0];
-      if (d[0] > *options_.max_gap) take = true;
-    }
+  if (options_.max_gap) {
+    // The gap decides: score the frame from the last node's context, every frame. (With dt
+    // alone a model scores only the edge, once per node, in writeNode().)
+    const auto d = model_->distances(node_context_, {frame.image});
+    if (d.size() != 1)
+      throw std::runtime_error("model " + model_->name() + " returned no distance");
+    last_gap_ = d[0];
+    status_.gap = d[0];
+    if (d[0] > *options_.max_gap) take = true;
   }
   if (!options_.max_gap) status_.gap = frame.stamp - last_node_time_;
   if (options_.dt && frame.stamp - last_node_time_ >= *options_.dt - kTimeSlack) take = true;
@@ -82,7 +81,7 @@ bool Recorder::addFrame(const Frame& frame) {
 }
 
 void Recorder::finish() {
-  if (last_frame_ && !last_frame_is_node_) writeNode(*last_frame_, std::nullopt);
+  if (last_frame_ && !last_frame_is_node_) writeNode(*last_frame_, last_gap_);
 }
 
 void Recorder::writeNode(const Frame& frame, std::optional<double> model_distance) {
