@@ -1,8 +1,11 @@
-// gnm map ...: info, check, show, import, export, edit, prune, link.
+// gnm map ...: record, info, check, show, import, export, edit, prune, link.
 #include <editline/readline.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
+#include "core/terminal_image.h"
 #include "mapping/linker.h"
 #include "mapping/map_checker.h"
 #include "mapping/map_editor.h"
@@ -23,8 +27,15 @@
 #include "mapping/node_embeddings.h"
 #include "mapping/planner.h"
 #include "mapping/pruner.h"
+#include "mapping/recorder.h"
 #include "mapping/topomap_folder.h"
 #include "policy/gnm_model.h"
+#include "robots/robot_catalog.h"
+#include "robots/robot_factory.h"
+#include "robots/sim/sim_options.h"
+#include "robots/sim/world.h"
+#include "robots/teleop/make_teleop.h"
+#include "robots/teleop/teleop_path.h"
 
 namespace gnm::cli {
 namespace {
@@ -34,137 +45,264 @@ namespace fs = std::filesystem;
 
 // A progress bar on stderr for work over a second, when stderr is a terminal.
 class Progress {
-public:
-  explicit Progress(std::string what)
-      : what_(std::move(what)), tty_(isatty(STDERR_FILENO)) {}
+ public:
+  explicit Progress(std::string what) : what_(std::move(what)), tty_(isatty(STDERR_FILENO)) {}
   ~Progress() { done(); }
-  void operator()(std::size_t done, std::size_t total,
-                  const std::string &stage = "") {
-    if (!tty_ || total == 0)
-      return;
+  void operator()(std::size_t done, std::size_t total, const std::string& stage = "") {
+    if (!tty_ || total == 0) return;
     const auto now = std::chrono::steady_clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(100))
-      return;
+    if (done < total && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(kWidth * done / total);
     std::fprintf(stderr, "\r%s %s [%s%s] %zu/%zu", what_.c_str(), stage.c_str(),
-                 std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, ' ').c_str(), done, total);
+                 std::string(filled, '#').c_str(), std::string(kWidth - filled, ' ').c_str(), done,
+                 total);
     drawn_ = true;
   }
   void done() {
-    if (drawn_)
-      std::fprintf(stderr, "\r\x1b[K");
+    if (drawn_) std::fprintf(stderr, "\r\x1b[K");
     drawn_ = false;
   }
 
-private:
+ private:
   std::string what_;
   bool tty_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point last_{};
 };
 
-std::unique_ptr<GnmModel> loadModel(const std::string &path) {
-  if (path.empty())
-    throw InputError("--model: give a model bundle (NAME.yaml)");
+std::unique_ptr<GnmModel> loadModel(const std::string& path) {
+  if (path.empty()) throw InputError("--model: give a model bundle (NAME.yaml)");
   return GnmModel::load(path);
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since)
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+Pose2 parsePose(const std::string& text, const std::string& flag) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument("junk");
+    } catch (const std::exception&) {
+      throw InputError(flag + " '" + text + "': expected x,y,yaw (metres, metres, radians)");
+    }
+  }
+  if (v.size() != 3)
+    throw InputError(flag + " '" + text + "': expected x,y,yaw (metres, metres, radians)");
+  return Pose2(v[0], v[1], v[2]);
+}
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onInterrupt(int) {
+  g_interrupted = true;
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+// Draws a node image in the terminal as truecolor half blocks, sized to the terminal.
+void showInTerminal(const cv::Mat& image, std::ostream& out) {
+  if (!isatty(STDOUT_FILENO)) {
+    out << "  (image not drawn: stdout is not a terminal; `show NODE --png FILE` writes it)\n";
+    return;
+  }
+  const TerminalSize size = terminalSize(STDOUT_FILENO).value_or(TerminalSize{});
+  out << halfBlockImage(image, std::min(size.cols, 100), std::max(4, size.rows - 6));
+}
+
+// ---- gnm map record
+
+struct RecordArgs {
+  std::string robot, world, start, teleop = "keyboard", out, model;
+  std::optional<double> dt, max_gap;
+  double duration = 0;
+  bool append = false, realtime = false;
+  std::uint64_t seed = 1;
+};
+
+// The robot loop of a recording: frames from a Robot, commands from a TeleopSource, nodes from
+// the Recorder. Lives here because mapping/ may not know robots/.
+int recordMap(CommandContext& ctx, const RecordArgs& o) {
+  const RobotConfig robot = RobotCatalog().load(o.robot);
+  RecorderOptions ropt;
+  ropt.max_gap = o.max_gap;
+  ropt.dt = o.dt;
+  if (!ropt.dt && !ropt.max_gap) ropt.dt = 1.0;
+  std::unique_ptr<GnmModel> gnm;
+  if (!o.model.empty()) gnm = loadModel(o.model);
+
+  sim::SimOptions so;
+  const bool simulated = !o.world.empty();
+  const bool human = o.teleop == "keyboard" || o.teleop.rfind("joystick", 0) == 0;
+  if (simulated) {
+    so.world = sim::World::loadShared(o.world);
+    so.seed = o.seed;
+    if (human || o.realtime) so.realtime = true;
+    if (!o.start.empty()) {
+      so.start = parsePose(o.start, "--start");
+    } else if (o.teleop.rfind("path:", 0) == 0) {
+      so.start = TeleopPath::load(o.teleop.substr(5)).start;
+    }
+  } else if (!o.start.empty()) {
+    throw InputError("--start needs --sim (a real robot starts where it stands)");
+  }
+  auto robot_ptr = makeRobot(robot, simulated ? &so : nullptr);
+  Robot& r = *robot_ptr;
+
+  std::optional<MapStore> store;
+  if (o.append) {
+    if (!MapStore::exists(o.out))
+      throw InputError(o.out + ": no map to append to (drop --append to make a new one)");
+    store.emplace(MapStore::open(o.out, MapStore::Access::kWrite));
+    store->requireWritable();
+  } else {
+    store.emplace(MapStore::create(o.out, robot.name, gnm ? gnm->name() : ""));
+  }
+  Recorder recorder(*store, robot.name, robot.frame_rate, ropt, gnm.get());
+
+  g_interrupted = false;
+  struct RestoreSignal {
+    void (*old)(int);
+    ~RestoreSignal() { std::signal(SIGINT, old); }
+  } restore{std::signal(SIGINT, onInterrupt)};
+  r.start();
+  auto teleop = makeTeleop(o.teleop, r);
+  const bool tty = isatty(STDERR_FILENO);
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::string why = "the teleop ended";
+  constexpr double kNoFrameLimit = 5.0;  // seconds of robot time without a frame: give up
+  double last_frame_time = r.clock().now();
+  std::size_t last_reported = 0;
+  try {
+    while (true) {
+      if (g_interrupted) {
+        why = "interrupted (Ctrl-C)";
+        break;
+      }
+      const auto frame = r.nextFrame(1.0);
+      if (!frame) {
+        if (r.clock().now() - last_frame_time > kNoFrameLimit)
+          throw std::runtime_error("no camera frame from " + robot.name + " for " +
+                                   std::to_string(kNoFrameLimit) + " s");
+        continue;
+      }
+      last_frame_time = frame->stamp;
+      for (const auto& e : r.pollEvents())
+        if (e.kind != RobotEvent::Kind::kInfo) spdlog::warn("t {:.2f} s: {}", e.stamp, e.message);
+      if (o.duration > 0 && recorder.status().elapsed >= o.duration) {
+        why = "the duration was reached";
+        break;
+      }
+      const auto command = teleop->next(*frame);
+      if (!command) break;
+      r.command(*command);
+      recorder.addFrame(*frame);
+      const RecordStatus& st = recorder.status();
+      if (tty) {
+        std::fprintf(
+            stderr,
+            "\r\x1b[Krecording %s: traversal %d, %zu nodes, %zu frames, %.1f s, gap %.2f %s",
+            o.out.c_str(), st.traversal, st.nodes, st.frames, st.elapsed, st.gap,
+            gnm && ropt.max_gap ? "steps" : "s");
+      } else if (st.nodes != last_reported && st.nodes % 25 == 0) {
+        std::fprintf(stderr, "recording %s: traversal %d, %zu nodes, %.1f s\n", o.out.c_str(),
+                     st.traversal, st.nodes, st.elapsed);
+      }
+      last_reported = st.nodes;
+    }
+  } catch (...) {
+    r.stop();
+    recorder.finish();
+    throw;
+  }
+  // Ctrl-C stops the robot first, then saves, then exits.
+  r.stop();
+  teleop.reset();  // restores the terminal before printing
+  recorder.finish();
+  if (tty) std::fprintf(stderr, "\r\x1b[K");
+  const RecordStatus& st = recorder.status();
+  ctx.out << "recorded traversal " << st.traversal << " of " << o.out << ": " << st.nodes
+          << " nodes from " << st.frames << " frames over " << std::fixed << std::setprecision(1)
+          << st.elapsed << " s of robot time (" << seconds(wall0) << " s wall); " << why << "\n";
+  return 0;
 }
 
 // ---- gnm map info
 
-void writeInfoJson(JsonWriter &j, MapStore &store, const TopoMap &map) {
-  const MapMetadata &m = store.metadata();
-  std::map<std::string, std::size_t> kinds{
-      {"temporal", 0}, {"linked", 0}, {"manual", 0}};
-  for (const auto &[key, e] : map.edges())
-    ++kinds[toString(e.kind)];
+void writeInfoJson(JsonWriter& j, MapStore& store, const TopoMap& map) {
+  const MapMetadata& m = store.metadata();
+  std::map<std::string, std::size_t> kinds{{"temporal", 0}, {"linked", 0}, {"manual", 0}};
+  for (const auto& [key, e] : map.edges()) ++kinds[toString(e.kind)];
   std::size_t named = 0;
-  for (const auto &[id, n] : map.nodes())
-    named += n.name.empty() ? 0 : 1;
-  j.beginObject()
-      .field("map", store.dir().string())
-      .field("format_version", m.format_version);
+  for (const auto& [id, n] : map.nodes()) named += n.name.empty() ? 0 : 1;
+  j.beginObject().field("map", store.dir().string()).field("format_version", m.format_version);
   j.field("robot", m.robot).field("model", m.model).field("created", m.created);
   j.field("gnm_version", m.gnm_version).field("locked", m.locked);
   j.field("nodes", static_cast<long long>(map.nodeCount()));
   j.field("named", static_cast<long long>(named));
   j.field("edges", static_cast<long long>(map.edgeCount()));
   j.key("edge_kinds").beginObject();
-  for (const auto &[k, v] : kinds)
-    j.field(k, static_cast<long long>(v));
+  for (const auto& [k, v] : kinds) j.field(k, static_cast<long long>(v));
   j.endObject();
   j.field("components", static_cast<long long>(map.components().size()));
   j.key("traversals").beginArray();
   std::map<int, TraversalInfo> info;
-  for (const auto &t : store.traversals())
-    info[t.id] = t;
+  for (const auto& t : store.traversals()) info[t.id] = t;
   for (int t : map.traversals()) {
     const auto nodes = map.traversalNodes(t);
-    j.beginObject().field("id", t).field("nodes",
-                                         static_cast<long long>(nodes.size()));
+    j.beginObject().field("id", t).field("nodes", static_cast<long long>(nodes.size()));
     j.field("robot", info[t].robot)
         .field("started", info[t].started)
         .field("source", info[t].source);
-    j.field("duration",
-            map.node(nodes.back()).time - map.node(nodes.front()).time);
+    j.field("duration", map.node(nodes.back()).time - map.node(nodes.front()).time);
     j.endObject();
   }
   j.endArray().endObject();
 }
 
-void printInfo(std::ostream &out, MapStore &store, const TopoMap &map) {
-  const MapMetadata &m = store.metadata();
+void printInfo(std::ostream& out, MapStore& store, const TopoMap& map) {
+  const MapMetadata& m = store.metadata();
   std::map<EdgeKind, std::size_t> kinds;
-  for (const auto &[key, e] : map.edges())
-    ++kinds[e.kind];
+  for (const auto& [key, e] : map.edges()) ++kinds[e.kind];
   std::size_t named = 0;
-  for (const auto &[id, n] : map.nodes())
-    named += n.name.empty() ? 0 : 1;
+  for (const auto& [id, n] : map.nodes()) named += n.name.empty() ? 0 : 1;
   out << store.dir().string() << "\n"
-      << "  format      " << m.format_version << " (gnm " << m.gnm_version
-      << ")\n"
+      << "  format      " << m.format_version << " (gnm " << m.gnm_version << ")\n"
       << "  created     " << m.created << "\n"
       << "  robot       " << (m.robot.empty() ? "-" : m.robot) << "\n"
       << "  model       " << (m.model.empty() ? "-" : m.model) << "\n"
       << "  nodes       " << map.nodeCount() << " (" << named << " named)\n"
-      << "  edges       " << map.edgeCount() << " ("
-      << kinds[EdgeKind::kTemporal] << " temporal, " << kinds[EdgeKind::kLinked]
-      << " linked, " << kinds[EdgeKind::kManual] << " manual)\n"
+      << "  edges       " << map.edgeCount() << " (" << kinds[EdgeKind::kTemporal] << " temporal, "
+      << kinds[EdgeKind::kLinked] << " linked, " << kinds[EdgeKind::kManual] << " manual)\n"
       << "  components  " << map.components().size() << "\n";
-  if (m.locked)
-    out << "  locked      yes (`gnm map edit MAP -c unlock`)\n";
+  if (m.locked) out << "  locked      yes (`gnm map edit MAP -c unlock`)\n";
   std::map<int, TraversalInfo> info;
-  for (const auto &t : store.traversals())
-    info[t.id] = t;
+  for (const auto& t : store.traversals()) info[t.id] = t;
   for (int t : map.traversals()) {
     const auto nodes = map.traversalNodes(t);
-    out << "  traversal " << t << ": " << nodes.size() << " nodes over "
-        << std::fixed << std::setprecision(1)
-        << map.node(nodes.back()).time - map.node(nodes.front()).time << " s, "
-        << (info[t].robot.empty() ? "-" : info[t].robot) << ", "
-        << info[t].source << " " << info[t].started << "\n";
+    out << "  traversal " << t << ": " << nodes.size() << " nodes over " << std::fixed
+        << std::setprecision(1) << map.node(nodes.back()).time - map.node(nodes.front()).time
+        << " s, " << (info[t].robot.empty() ? "-" : info[t].robot) << ", " << info[t].source << " "
+        << info[t].started << "\n";
   }
 }
 
 // ---- gnm map edit: the interactive shell
 
-MapEditor *g_completion_editor = nullptr;
+MapEditor* g_completion_editor = nullptr;
 std::vector<std::string> g_completions;
 
-char *completionGenerator(const char * /*text*/, int state) {
-  if (state < 0 || static_cast<std::size_t>(state) >= g_completions.size())
-    return nullptr;
+char* completionGenerator(const char* /*text*/, int state) {
+  if (state < 0 || static_cast<std::size_t>(state) >= g_completions.size()) return nullptr;
   return strdup(g_completions[state].c_str());
 }
 
-char **completeLine(const char *text, int start, int end) {
+char** completeLine(const char* text, int start, int end) {
   g_completions.clear();
   if (g_completion_editor) {
     const std::string line(rl_line_buffer, rl_line_buffer + end);
@@ -177,31 +315,27 @@ char **completeLine(const char *text, int start, int end) {
 }
 
 std::string historyFile() {
-  const char *home = std::getenv("HOME");
+  const char* home = std::getenv("HOME");
   return home ? std::string(home) + "/.gnm_map_history" : std::string();
 }
 
-int runInteractive(MapEditor &editor, const std::string &map_name) {
+int runInteractive(MapEditor& editor, const std::string& map_name) {
   g_completion_editor = &editor;
   rl_readline_name = "gnm";
   rl_attempted_completion_function = completeLine;
   using_history();
   stifle_history(1000);
   const std::string hist = historyFile();
-  if (!hist.empty())
-    read_history(hist.c_str());
-  std::cout << "gnm map edit " << map_name
-            << ": `help` lists the commands, Tab completes\n";
+  if (!hist.empty()) read_history(hist.c_str());
+  std::cout << "gnm map edit " << map_name << ": `help` lists the commands, Tab completes\n";
   bool warned_eof = false;
   bool running = true;
   while (running) {
-    const std::string prompt =
-        std::string("map") + (editor.dirty() ? "*" : "") + "> ";
-    char *raw = readline(prompt.c_str());
+    const std::string prompt = std::string("map") + (editor.dirty() ? "*" : "") + "> ";
+    char* raw = readline(prompt.c_str());
     if (!raw) {
       if (editor.dirty() && !warned_eof) {
-        std::cout
-            << "\nunsaved changes: `save`, or end again to discard them\n";
+        std::cout << "\nunsaved changes: `save`, or end again to discard them\n";
         warned_eof = true;
         continue;
       }
@@ -211,39 +345,36 @@ int runInteractive(MapEditor &editor, const std::string &map_name) {
     warned_eof = false;
     const std::string line(raw);
     std::free(raw);
-    if (line.find_first_not_of(" \t") == std::string::npos)
-      continue;
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
     add_history(line.c_str());
     try {
       running = editor.execute(line);
-    } catch (const InputError &e) {
+    } catch (const InputError& e) {
       std::cout << "error: " << e.what() << "\n";
-    } catch (const std::exception &e) {
+    } catch (const std::exception& e) {
       std::cout << "failed: " << e.what() << "\n";
     }
   }
-  if (!hist.empty())
-    write_history(hist.c_str());
+  if (!hist.empty()) write_history(hist.c_str());
   g_completion_editor = nullptr;
   return 0;
 }
 
 // A map directory argument: the path as given, checked to exist.
-CLI::Option *addMapArg(CLI::App *cmd, std::string &target) {
+CLI::Option* addMapArg(CLI::App* cmd, std::string& target) {
   return cmd->add_option("map", target, "The map directory")->required();
 }
 
-} // namespace
+}  // namespace
 
-void registerMapCommands(CLI::App &app, CommandContext &ctx) {
-  auto *map = app.add_subcommand(
-      "map", "Inspect, edit, prune, link and check topological maps");
+void registerMapCommands(CLI::App& app, CommandContext& ctx) {
+  auto* map =
+      app.add_subcommand("map", "Record, inspect, edit, prune, link and check topological maps");
   map->require_subcommand(1);
 
   // gnm map info
   {
-    auto *cmd =
-        map->add_subcommand("info", "Metadata, counts and traversals of a map");
+    auto* cmd = map->add_subcommand("info", "Metadata, counts and traversals of a map");
     auto dir = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
@@ -266,23 +397,20 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map check
   {
-    auto *cmd =
-        map->add_subcommand("check", "Check a map's database and images; exit "
-                                     "0 clean, 1 problems found, 2 unreadable");
+    auto* cmd = map->add_subcommand(
+        "check", "Check a map's database and images; exit 0 clean, 1 problems found, 2 unreadable");
     auto dir = std::make_shared<std::string>();
     auto repair = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
     cmd->add_flag("--repair", *repair,
-                  "Remove dangling rows (nodes whose image is missing, edges "
-                  "and tags naming "
+                  "Remove dangling rows (nodes whose image is missing, edges and tags naming "
                   "missing nodes) and partial .tmp images; nothing else");
     cmd->add_flag("--json", *json, "Print JSON");
     cmd->callback([&ctx, dir, repair, json] {
       ctx.run = [&ctx, dir, repair, json] {
         const MapCheckReport r = checkMap(*dir, *repair);
-        if (!r.readable)
-          throw InputError(r.problem);
+        if (!r.readable) throw InputError(r.problem);
         if (*json) {
           JsonWriter j;
           j.beginObject()
@@ -294,50 +422,43 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
           j.field("edges", static_cast<long long>(r.edges));
           j.field("components", static_cast<long long>(r.components));
           j.key("bad_images").beginArray();
-          for (const auto &[id, why] : r.bad_images)
+          for (const auto& [id, why] : r.bad_images)
             j.beginObject()
                 .field("node", static_cast<long long>(id))
                 .field("problem", why)
                 .endObject();
           j.endArray();
           j.key("dangling_edges").beginArray();
-          for (const auto &[a, b] : r.dangling_edges)
+          for (const auto& [a, b] : r.dangling_edges)
             j.beginArray()
                 .value(static_cast<long long>(a))
                 .value(static_cast<long long>(b))
                 .endArray();
           j.endArray();
           j.field("dangling_tags", static_cast<long long>(r.dangling_tags));
-          j.field("dangling_embeddings",
-                  static_cast<long long>(r.dangling_embeddings));
+          j.field("dangling_embeddings", static_cast<long long>(r.dangling_embeddings));
           j.key("partial_images").beginArray();
-          for (const auto &f : r.partial_images)
-            j.value(f);
+          for (const auto& f : r.partial_images) j.value(f);
           j.endArray().key("orphan_images").beginArray();
-          for (const auto &f : r.orphan_images)
-            j.value(f);
+          for (const auto& f : r.orphan_images) j.value(f);
           j.endArray();
           j.field("repaired", r.repaired)
               .field("rows_removed", static_cast<long long>(r.rows_removed));
-          j.field("files_removed", static_cast<long long>(r.files_removed))
-              .endObject();
+          j.field("files_removed", static_cast<long long>(r.files_removed)).endObject();
           ctx.out << j.str() << "\n";
         } else {
           ctx.out << *dir << ": " << r.summary() << "\n";
-          if (r.integrity != "ok")
-            ctx.out << "  database: " << r.integrity << "\n";
-          for (const auto &[id, why] : r.bad_images)
+          if (r.integrity != "ok") ctx.out << "  database: " << r.integrity << "\n";
+          for (const auto& [id, why] : r.bad_images)
             ctx.out << "  node " << id << ": " << why << "\n";
-          for (const auto &[a, b] : r.dangling_edges)
-            ctx.out << "  edge " << a << " -> " << b
-                    << ": names a node that does not exist\n";
-          for (const auto &f : r.partial_images)
+          for (const auto& [a, b] : r.dangling_edges)
+            ctx.out << "  edge " << a << " -> " << b << ": names a node that does not exist\n";
+          for (const auto& f : r.partial_images)
             ctx.out << "  " << f << ": partial write (a frame in flight)\n";
-          for (const auto &f : r.orphan_images)
+          for (const auto& f : r.orphan_images)
             ctx.out << "  " << f << ": no node refers to it (kept)\n";
           if (!r.clean() && !r.repaired)
-            ctx.out << "  `gnm map check " << *dir
-                    << " --repair` removes the dangling rows\n";
+            ctx.out << "  `gnm map check " << *dir << " --repair` removes the dangling rows\n";
         }
         if (r.repaired) {
           const MapCheckReport after = checkMap(*dir, false);
@@ -350,20 +471,16 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map show
   {
-    auto *cmd =
-        map->add_subcommand("show", "Draw the graph with thumbnails to a PNG");
+    auto* cmd = map->add_subcommand("show", "Draw the graph with thumbnails to a PNG");
     auto dir = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<MapRenderOptions>();
     addMapArg(cmd, *dir);
     cmd->add_option("--out", *out, "The PNG file to write")->required();
-    cmd->add_option("--width", opt->width, "Picture width in pixels")
+    cmd->add_option("--width", opt->width, "Picture width in pixels")->capture_default_str();
+    cmd->add_option("--thumbnail", opt->thumbnail, "Thumbnail width in pixels (0: none)")
         ->capture_default_str();
-    cmd->add_option("--thumbnail", opt->thumbnail,
-                    "Thumbnail width in pixels (0: none)")
-        ->capture_default_str();
-    cmd->add_option("--thumbnails", opt->max_thumbnails,
-                    "About how many thumbnails")
+    cmd->add_option("--thumbnails", opt->max_thumbnails, "About how many thumbnails")
         ->capture_default_str();
     cmd->callback([&ctx, dir, out, opt] {
       ctx.run = [&ctx, dir, out, opt] {
@@ -374,13 +491,11 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
         bool ok = false;
         try {
           ok = cv::imwrite(*out, picture);
-        } catch (const cv::Exception &) {
+        } catch (const cv::Exception&) {
         }
-        if (!ok)
-          throw InputError(*out + ": cannot write a PNG there");
-        ctx.out << "wrote " << *out << " (" << picture.cols << "x"
-                << picture.rows << ", " << m.nodeCount() << " nodes, "
-                << m.edgeCount() << " edges)\n";
+        if (!ok) throw InputError(*out + ": cannot write a PNG there");
+        ctx.out << "wrote " << *out << " (" << picture.cols << "x" << picture.rows << ", "
+                << m.nodeCount() << " nodes, " << m.edgeCount() << " edges)\n";
         return 0;
       };
     });
@@ -388,24 +503,19 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map import
   {
-    auto *cmd = map->add_subcommand(
-        "import",
-        "Make a map from the authors' topomap folder (0.png, 1.png, ...)");
+    auto* cmd = map->add_subcommand(
+        "import", "Make a map from the authors' topomap folder (0.png, 1.png, ...)");
     auto src = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto opt = std::make_shared<TopomapImportOptions>();
-    cmd->add_option("--topomap", *src, "The folder of 0.png, 1.png, ...")
-        ->required();
+    cmd->add_option("--topomap", *src, "The folder of 0.png, 1.png, ...")->required();
     cmd->add_option("--out", *out, "The new map directory")->required();
-    cmd->add_option("--dt", opt->dt, "Seconds between the saved images")
+    cmd->add_option("--dt", opt->dt, "Seconds between the saved images")->capture_default_str();
+    cmd->add_option("--rate", opt->rate,
+                    "Frames per second the model's steps count in (the temporal "
+                    "edges get dt * rate steps)")
         ->capture_default_str();
-    cmd->add_option(
-           "--rate", opt->rate,
-           "Frames per second the model's steps count in (the temporal "
-           "edges get dt * rate steps)")
-        ->capture_default_str();
-    cmd->add_option("--robot", opt->robot, "The robot that recorded it")
-        ->capture_default_str();
+    cmd->add_option("--robot", opt->robot, "The robot that recorded it")->capture_default_str();
     cmd->callback([&ctx, src, out, opt] {
       ctx.run = [&ctx, src, out, opt] {
         const std::size_t n = importTopomap(*src, *out, *opt);
@@ -419,24 +529,21 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map export
   {
-    auto *cmd =
-        map->add_subcommand("export", "Write a traversal, or a planned route, "
-                                      "as the authors' topomap folder");
+    auto* cmd = map->add_subcommand(
+        "export", "Write a traversal, or a planned route, as the authors' topomap folder");
     auto dir = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto traversal = std::make_shared<int>(-1);
     auto from = std::make_shared<std::string>();
     auto to = std::make_shared<std::string>();
     addMapArg(cmd, *dir);
-    cmd->add_option("--topomap", *out,
-                    "The folder to write 0.png, 1.png, ... into (new or empty)")
+    cmd->add_option("--topomap", *out, "The folder to write 0.png, 1.png, ... into (new or empty)")
         ->required();
-    auto *t_opt = cmd->add_option("--traversal", *traversal,
-                                  "Which traversal (default: the only one)");
-    auto *f_opt =
-        cmd->add_option("--from", *from,
-                        "Export the planned route from this node (id or name)");
-    auto *to_opt = cmd->add_option("--to", *to, "... to this node");
+    auto* t_opt =
+        cmd->add_option("--traversal", *traversal, "Which traversal (default: the only one)");
+    auto* f_opt =
+        cmd->add_option("--from", *from, "Export the planned route from this node (id or name)");
+    auto* to_opt = cmd->add_option("--to", *to, "... to this node");
     f_opt->needs(to_opt);
     to_opt->needs(f_opt);
     t_opt->excludes(f_opt);
@@ -450,8 +557,7 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
           const NodeId a = m.resolve(*from), b = m.resolve(*to);
           const auto path = Planner(m).plan(a, b);
           if (!path) {
-            ctx.out << "no path from " << a << " to " << b << " in " << *dir
-                    << "\n";
+            ctx.out << "no path from " << a << " to " << b << " in " << *dir << "\n";
             return 1;
           }
           nodes = path->nodes;
@@ -462,24 +568,19 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
           if (t < 0) {
             if (ts.size() != 1) {
               std::string list;
-              for (int x : ts)
-                list += (list.empty() ? "" : ", ") + std::to_string(x);
-              throw InputError(
-                  *dir + " has " + std::to_string(ts.size()) + " traversals (" +
-                  list +
-                  "); choose one with --traversal or a route with --from/--to");
+              for (int x : ts) list += (list.empty() ? "" : ", ") + std::to_string(x);
+              throw InputError(*dir + " has " + std::to_string(ts.size()) + " traversals (" + list +
+                               "); choose one with --traversal or a route with --from/--to");
             }
             t = ts[0];
           }
           nodes = m.traversalNodes(t);
-          if (nodes.empty())
-            throw InputError(*dir + ": no traversal " + std::to_string(t));
+          if (nodes.empty()) throw InputError(*dir + ": no traversal " + std::to_string(t));
           what = "traversal " + std::to_string(t);
         }
         NodeImages images(store.dir());
         exportTopomap(m, images, nodes, *out);
-        ctx.out << "exported " << what << " (" << nodes.size() << " images) to "
-                << *out << "\n";
+        ctx.out << "exported " << what << " (" << nodes.size() << " images) to " << *out << "\n";
         return 0;
       };
     });
@@ -487,31 +588,26 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map prune
   {
-    auto *cmd =
-        map->add_subcommand("prune", "Drop nodes the model says are redundant, "
-                                     "reconnecting their neighbours");
+    auto* cmd = map->add_subcommand(
+        "prune", "Drop nodes the model says are redundant, reconnecting their neighbours");
     auto dir = std::make_shared<std::string>();
     auto model_path = std::make_shared<std::string>();
     auto opt = std::make_shared<PrunerOptions>();
     auto dry = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
-    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")
-        ->required();
+    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")->required();
     cmd->add_option("--threshold", opt->threshold,
-                    "A node goes when every predecessor reaches every "
-                    "successor within this many "
+                    "A node goes when every predecessor reaches every successor within this many "
                     "steps")
         ->capture_default_str();
     cmd->add_flag("--dry-run", *dry, "Report what would go; change nothing");
     cmd->add_flag("--json", *json, "Print JSON");
     cmd->callback([&ctx, dir, model_path, opt, dry, json] {
       ctx.run = [&ctx, dir, model_path, opt, dry, json] {
-        if (!(opt->threshold > 0))
-          throw InputError("--threshold: expected a number > 0 steps");
+        if (!(opt->threshold > 0)) throw InputError("--threshold: expected a number > 0 steps");
         MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
-        if (!*dry)
-          store.requireWritable();
+        if (!*dry) store.requireWritable();
         TopoMap map = store.load();
         const std::size_t before = map.nodeCount();
         auto model = loadModel(*model_path);
@@ -519,10 +615,9 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("prune");
         const PruneReport r =
-            Pruner(*model, images, *opt)
-                .prune(map, [&](std::size_t done, std::size_t total) {
-                  bar(done, total);
-                });
+            Pruner(*model, images, *opt).prune(map, [&](std::size_t done, std::size_t total) {
+              bar(done, total);
+            });
         bar.done();
         const bool save = !*dry && !r.removed.empty();
         if (save) {
@@ -536,32 +631,26 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
           j.field("nodes_before", static_cast<long long>(before));
           j.field("nodes_after", static_cast<long long>(map.nodeCount()));
           j.key("removed").beginArray();
-          for (NodeId id : r.removed)
-            j.value(static_cast<long long>(id));
+          for (NodeId id : r.removed) j.value(static_cast<long long>(id));
           j.endArray().key("kept_named").beginArray();
-          for (NodeId id : r.kept_named)
-            j.value(static_cast<long long>(id));
-          j.endArray().field("edges_added",
-                             static_cast<long long>(r.added.size()));
+          for (NodeId id : r.kept_named) j.value(static_cast<long long>(id));
+          j.endArray().field("edges_added", static_cast<long long>(r.added.size()));
           j.field("model_calls", static_cast<long long>(r.model_calls));
           j.field("seconds", seconds(t0)).field("saved", save).endObject();
           ctx.out << j.str() << "\n";
           return 0;
         }
-        ctx.out << (*dry ? "would prune " : "pruned ") << r.removed.size()
-                << " of " << before << " nodes, " << r.added.size()
-                << " reconnecting edges (" << r.model_calls << " model calls, "
-                << std::fixed << std::setprecision(1) << seconds(t0) << " s)";
+        ctx.out << (*dry ? "would prune " : "pruned ") << r.removed.size() << " of " << before
+                << " nodes, " << r.added.size() << " reconnecting edges (" << r.model_calls
+                << " model calls, " << std::fixed << std::setprecision(1) << seconds(t0) << " s)";
         if (!r.kept_named.empty())
-          ctx.out << "; kept " << r.kept_named.size()
-                  << " redundant named nodes";
+          ctx.out << "; kept " << r.kept_named.size() << " redundant named nodes";
         ctx.out << (save ? "; saved" : "") << "\n";
         if (!r.removed.empty()) {
           ctx.out << "  removed";
           for (std::size_t i = 0; i < r.removed.size() && i < 40; ++i)
             ctx.out << " " << r.removed[i];
-          if (r.removed.size() > 40)
-            ctx.out << " ... (" << r.removed.size() - 40 << " more)";
+          if (r.removed.size() > 40) ctx.out << " ... (" << r.removed.size() - 40 << " more)";
           ctx.out << "\n";
         }
         return 0;
@@ -571,17 +660,16 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
 
   // gnm map link
   {
-    auto *cmd = map->add_subcommand(
-        "link", "Add directed edges where the model predicts a short distance, "
-                "within and across traversals");
+    auto* cmd = map->add_subcommand("link",
+                                    "Add directed edges where the model predicts a short distance, "
+                                    "within and across traversals");
     auto dir = std::make_shared<std::string>();
     auto model_path = std::make_shared<std::string>();
     auto opt = std::make_shared<LinkerOptions>();
     auto dry = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
-    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")
-        ->required();
+    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")->required();
     cmd->add_option("--threshold", opt->threshold,
                     "Link a -> b when the predicted steps are below this")
         ->capture_default_str();
@@ -591,20 +679,15 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
     cmd->add_option("--radius", opt->odometry_radius,
                     "Candidates within a traversal closer than this (m)")
         ->capture_default_str();
-    cmd->add_option("--batch", opt->batch, "Goal images per model call")
-        ->capture_default_str();
-    cmd->add_flag("--dry-run", *dry,
-                  "Report what would be linked; change nothing");
+    cmd->add_option("--batch", opt->batch, "Goal images per model call")->capture_default_str();
+    cmd->add_flag("--dry-run", *dry, "Report what would be linked; change nothing");
     cmd->add_flag("--json", *json, "Print JSON");
     cmd->callback([&ctx, dir, model_path, opt, dry, json] {
       ctx.run = [&ctx, dir, model_path, opt, dry, json] {
-        if (!(opt->threshold > 0))
-          throw InputError("--threshold: expected a number > 0 steps");
-        if (opt->batch == 0)
-          throw InputError("--batch: expected a number >= 1");
+        if (!(opt->threshold > 0)) throw InputError("--threshold: expected a number > 0 steps");
+        if (opt->batch == 0) throw InputError("--batch: expected a number >= 1");
         MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
-        if (!*dry)
-          store.requireWritable();
+        if (!*dry) store.requireWritable();
         TopoMap map = store.load();
         auto model = loadModel(*model_path);
         NodeImages images(store.dir());
@@ -612,20 +695,17 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
         embeddings.preload(store.loadEmbeddings(model->name()));
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("link");
-        const LinkReport r =
-            Linker(*model, images, *opt)
-                .link(map, embeddings,
-                      [&](const std::string &stage, std::size_t done,
-                          std::size_t total) { bar(done, total, stage); });
+        const LinkReport r = Linker(*model, images, *opt)
+                                 .link(map, embeddings,
+                                       [&](const std::string& stage, std::size_t done,
+                                           std::size_t total) { bar(done, total, stage); });
         bar.done();
         const double took = seconds(t0);
         std::size_t across = 0;
-        for (const auto &e : r.added)
-          across +=
-              map.node(e.from).traversal != map.node(e.to).traversal ? 1 : 0;
+        for (const auto& e : r.added)
+          across += map.node(e.from).traversal != map.node(e.to).traversal ? 1 : 0;
         const bool save = !*dry && !r.added.empty();
-        if (!*dry && r.embeddings_computed)
-          store.saveEmbeddings(model->name(), embeddings.all());
+        if (!*dry && r.embeddings_computed) store.saveEmbeddings(model->name(), embeddings.all());
         if (save) {
           store.save(map);
           store.setModel(model->name());
@@ -637,76 +717,98 @@ void registerMapCommands(CLI::App &app, CommandContext &ctx) {
           j.field("candidate_pairs", static_cast<long long>(r.candidate_pairs));
           j.field("scored", static_cast<long long>(r.scored));
           j.field("model_calls", static_cast<long long>(r.model_calls));
-          j.field("embeddings_computed",
-                  static_cast<long long>(r.embeddings_computed));
+          j.field("embeddings_computed", static_cast<long long>(r.embeddings_computed));
           j.field("added", static_cast<long long>(r.added.size()));
           j.field("across_traversals", static_cast<long long>(across));
           j.key("edges").beginArray();
-          for (const auto &e : r.added) {
+          for (const auto& e : r.added) {
             j.beginObject().field("from", static_cast<long long>(e.from));
-            j.field("to", static_cast<long long>(e.to))
-                .field("distance", e.distance)
-                .endObject();
+            j.field("to", static_cast<long long>(e.to)).field("distance", e.distance).endObject();
           }
           j.endArray().field("seconds", took).field("saved", save).endObject();
           ctx.out << j.str() << "\n";
           return 0;
         }
-        ctx.out << (*dry ? "would link " : "linked ") << r.added.size()
-                << " edges (" << across << " across traversals) from "
-                << r.candidate_pairs << " candidate pairs: " << r.scored
-                << " directions scored in " << r.model_calls << " model calls, "
-                << std::fixed << std::setprecision(1) << took << " s"
+        ctx.out << (*dry ? "would link " : "linked ") << r.added.size() << " edges (" << across
+                << " across traversals) from " << r.candidate_pairs
+                << " candidate pairs: " << r.scored << " directions scored in " << r.model_calls
+                << " model calls, " << std::fixed << std::setprecision(1) << took << " s"
                 << (save ? "; saved" : "") << "\n";
         return 0;
       };
     });
   }
 
+  // gnm map record
+  {
+    auto o = std::make_shared<RecordArgs>();
+    auto* cmd = map->add_subcommand(
+        "record", "Record a teleoperated traversal into a map (Ctrl-C stops the robot and saves)");
+    cmd->add_option("--robot", o->robot, "Robot name or YAML file")->required();
+    cmd->add_option("--sim", o->world,
+                    "Drive the simulator in this world (.ot or .bt) instead of the robot's driver");
+    cmd->add_option("--start", o->start,
+                    "Simulator start pose x,y,yaw (default: the path's start, else a free pose)");
+    cmd->add_option("--teleop", o->teleop, "keyboard | joystick[:DEVICE] | path:FILE")
+        ->capture_default_str();
+    cmd->add_option("--out", o->out, "The map directory (new, or existing with --append)")
+        ->required();
+    cmd->add_option("--dt", o->dt,
+                    "A node every this many seconds of robot time (default 1 without --max-gap)");
+    auto* model = cmd->add_option(
+        "--model", o->model, "Model bundle (NAME.yaml): temporal edges get its predicted distance");
+    cmd->add_option("--max-gap", o->max_gap,
+                    "With --model: a node when the predicted distance from the last node exceeds "
+                    "this many steps")
+        ->needs(model);
+    cmd->add_flag("--append", o->append, "Add a new traversal to an existing map");
+    cmd->add_option("--duration", o->duration, "Stop after this many seconds of robot time");
+    cmd->add_flag("--realtime", o->realtime,
+                  "Pace the simulator to the wall clock (always on for keyboard and joystick)");
+    cmd->add_option("--seed", o->seed,
+                    "Simulator seed (odometry drift, dropped frames, image noise)");
+    cmd->callback([&ctx, o] { ctx.run = [&ctx, o] { return recordMap(ctx, *o); }; });
+  }
+
   // gnm map edit
   {
-    auto *cmd = map->add_subcommand(
-        "edit",
-        "An interactive shell on a map (history, Tab completion, undo)");
+    auto* cmd = map->add_subcommand(
+        "edit", "An interactive shell on a map (history, Tab completion, undo)");
     auto dir = std::make_shared<std::string>();
     auto script = std::make_shared<std::string>();
     addMapArg(cmd, *dir);
     auto model_path = std::make_shared<std::string>();
     cmd->add_option("-c,--commands", *script,
                     "Run these commands (separated by ; or newlines) and exit");
-    cmd->add_option("--model", *model_path,
-                    "Model bundle (NAME.yaml) for prune and link");
+    cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml) for prune and link");
     cmd->callback([&ctx, dir, script, model_path] {
       ctx.run = [&ctx, dir, script, model_path] {
         MapStore store = MapStore::open(*dir, MapStore::Access::kWrite);
         std::unique_ptr<GnmModel> model;
         MapEditor::Hooks hooks;
+        hooks.show_image = showInTerminal;
         if (!model_path->empty()) {
-          hooks.model = [&model, model_path]() -> DistanceModel & {
-            if (!model)
-              model = loadModel(*model_path);
+          hooks.model = [&model, model_path]() -> DistanceModel& {
+            if (!model) model = loadModel(*model_path);
             return *model;
           };
         }
         MapEditor editor(store, ctx.out, hooks);
         const bool interactive = script->empty() && isatty(STDIN_FILENO);
-        if (interactive)
-          return runInteractive(editor, *dir);
+        if (interactive) return runInteractive(editor, *dir);
         if (!script->empty()) {
           editor.executeScript(*script);
         } else {
           std::string line;
           while (std::getline(std::cin, line))
-            if (!editor.execute(line))
-              break;
+            if (!editor.execute(line)) break;
         }
         if (editor.dirty())
-          std::cerr << "gnm: warning: unsaved changes discarded (end the "
-                       "commands with `save`)\n";
+          std::cerr << "gnm: warning: unsaved changes discarded (end the commands with `save`)\n";
         return 0;
       };
     });
   }
 }
 
-} // namespace gnm::cli
+}  // namespace gnm::cli
