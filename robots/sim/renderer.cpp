@@ -29,6 +29,7 @@ constexpr double kFaceLight[6] = {0.86, 0.78, 0.72, 0.66, 1.0, 0.62};
 constexpr int kMinJump = 5;         // jump only when it skips at least four bricks
 constexpr float kJumpBack = 0.25f;  // voxels: land this far before the empty cube's face
 constexpr int kMaxSkip = 64;        // bricks; distances are capped here
+constexpr double kStartBack = 0.5;  // voxels: rays start this much inside the free sphere
 
 // floor() without a libm call (the default x86-64 target has no SSE4.1 round instruction).
 inline int fastFloor(float x) {
@@ -51,12 +52,12 @@ struct LocalHit {
 // space the ray jumps across that cube of empty bricks, landing just inside its face and
 // stepping on from there.
 inline bool traceLocal(const VoxelGrid& g, const std::int32_t* cells, const float o[3],
-                       const float d[3], float t_end, LocalHit* hit) {
+                       const float d[3], float t_start, float t_end, LocalHit* hit) {
   constexpr int B = VoxelGrid::kBrick;
   const int sx = g.size().x(), sy = g.size().y(), sz = g.size().z();
   const int nbx = g.bricks().x(), nby = g.bricks().y(), nbz = g.bricks().z();
   float inv[3];
-  float t0 = 0.0f, t1 = t_end;
+  float t0 = t_start, t1 = t_end;
   int entry_axis = -1;
   const int size[3] = {sx, sy, sz};
   for (int a = 0; a < 3; ++a) {
@@ -332,6 +333,52 @@ Eigen::Isometry3d Renderer::cameraPose(const Pose2& base) const {
 }
 
 RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
+  return trace(origin, dir, 0.0);
+}
+
+double Renderer::freeRadius(const Eigen::Vector3d& p) const {
+  // Rings of bricks around the point's brick, nearest first; a brick in ring n is at least
+  // (n - 1) bricks away, so once that exceeds the best distance found, it is exact.
+  const VoxelGrid& g = world_.solid();
+  const double res = g.resolution();
+  constexpr int B = VoxelGrid::kBrick;
+  const Eigen::Vector3d q = p / res - g.minIndex().cast<double>();  // grid-local voxel units
+  const Eigen::Vector3i nb = g.bricks();
+  const Eigen::Vector3i c(static_cast<int>(std::floor(q.x() / B)),
+                          static_cast<int>(std::floor(q.y() / B)),
+                          static_cast<int>(std::floor(q.z() / B)));
+  const double cap = options_.max_range / res;
+  double best = cap;
+  const int max_ring = static_cast<int>(cap / B) + 2;
+  for (int n = 0; n <= max_ring && (n - 1) * B < best; ++n) {
+    for (int bz = c.z() - n; bz <= c.z() + n; ++bz)
+      for (int by = c.y() - n; by <= c.y() + n; ++by)
+        for (int bx = c.x() - n; bx <= c.x() + n; ++bx) {
+          if (std::max({std::abs(bx - c.x()), std::abs(by - c.y()), std::abs(bz - c.z())}) != n)
+            continue;
+          if (bx < 0 || by < 0 || bz < 0 || bx >= nb.x() || by >= nb.y() || bz >= nb.z()) continue;
+          const std::int32_t id =
+              g.brickTable()[(static_cast<std::size_t>(bz) * nb.y() + by) * nb.x() + bx];
+          if (id < 0) continue;
+          const std::uint64_t* mask = g.brickMask(id);
+          for (int s = 0; s < VoxelGrid::kBrickVoxels; ++s) {
+            if (!((mask[s >> 6] >> (s & 63)) & 1u)) continue;
+            const int vx = bx * B + (s & (B - 1)),
+                      vy = by * B + ((s >> VoxelGrid::kBrickBits) & (B - 1)),
+                      vz = bz * B + (s >> (2 * VoxelGrid::kBrickBits));
+            // Distance from q to the voxel's cube.
+            const double dx = std::max({vx - q.x(), 0.0, q.x() - (vx + 1)});
+            const double dy = std::max({vy - q.y(), 0.0, q.y() - (vy + 1)});
+            const double dz = std::max({vz - q.z(), 0.0, q.z() - (vz + 1)});
+            best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
+          }
+        }
+  }
+  return best * res;
+}
+
+RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                       double t_start) const {
   RayHit hit;
   if (dir.squaredNorm() < 0.5) return hit;  // no ray
   const VoxelGrid& g = world_.solid();
@@ -347,7 +394,8 @@ RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
   const float d[3] = {static_cast<float>(dir.x()), static_cast<float>(dir.y()),
                       static_cast<float>(dir.z())};
   LocalHit lh;
-  if (traceLocal(g, cells_.data(), o, d, static_cast<float>(t_limit / res), &lh)) {
+  const float t0 = static_cast<float>(std::max(0.0, t_start / res - kStartBack));
+  if (traceLocal(g, cells_.data(), o, d, t0, static_cast<float>(t_limit / res), &lh)) {
     hit.kind = RayHit::Kind::kVoxel;
     hit.distance = lh.t * res;
     hit.voxel = Eigen::Vector3i(lh.v[0], lh.v[1], lh.v[2]) + g.minIndex();
@@ -420,7 +468,8 @@ RayHit Renderer::castPixel(const Pose2& base, int u, int v) const {
   return trace(cam.translation(), cam.linear() * pixelRay(u, v));
 }
 
-void Renderer::renderRows(const Eigen::Isometry3d& cam, cv::Mat& img, int first, int stride) const {
+void Renderer::renderRows(const Eigen::Isometry3d& cam, double t_start, cv::Mat& img, int first,
+                          int stride) const {
   const Eigen::Matrix3f rot = cam.linear().cast<float>();
   const Eigen::Vector3d origin = cam.translation();
   for (int v = first; v < height_; v += stride) {
@@ -433,7 +482,7 @@ void Renderer::renderRows(const Eigen::Isometry3d& cam, cv::Mat& img, int first,
         continue;
       }
       const Eigen::Vector3d dw = (rot * dc).cast<double>();
-      const std::uint32_t c = shadeHit(trace(origin, dw), dw);
+      const std::uint32_t c = shadeHit(trace(origin, dw, t_start), dw);
       row[u] = cv::Vec3b(static_cast<uchar>(blue(c)), static_cast<uchar>(green(c)),
                          static_cast<uchar>(red(c)));
     }
@@ -442,17 +491,20 @@ void Renderer::renderRows(const Eigen::Isometry3d& cam, cv::Mat& img, int first,
 
 void Renderer::render(const Pose2& base, cv::Mat& out) const {
   const Eigen::Isometry3d cam = cameraPose(base);
+  // Every ray leaves from the camera: none meets a voxel before the nearest one's distance.
+  const double t_start = freeRadius(cam.translation());
   cv::Mat traced = options_.supersample == 1 ? out : cv::Mat();
   traced.create(height_, width_, CV_8UC3);
   const int n = std::min(options_.threads, height_);
   if (n <= 1) {
-    renderRows(cam, traced, 0, 1);
+    renderRows(cam, t_start, traced, 0, 1);
   } else {
     std::vector<std::thread> helpers;
     helpers.reserve(n - 1);
     for (int k = 1; k < n; ++k)
-      helpers.emplace_back([this, &cam, &traced, k, n] { renderRows(cam, traced, k, n); });
-    renderRows(cam, traced, 0, n);
+      helpers.emplace_back(
+          [this, &cam, t_start, &traced, k, n] { renderRows(cam, t_start, traced, k, n); });
+    renderRows(cam, t_start, traced, 0, n);
     for (auto& t : helpers) t.join();
   }
   if (options_.supersample == 1) {

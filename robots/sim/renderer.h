@@ -65,12 +65,18 @@ class Renderer {
   Eigen::Vector3d pixelRay(double u, double v) const;
   // Traces one ray from a world point along a world direction (unit).
   RayHit trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  // Metres from a point to the nearest solid voxel (at most max_range).
+  double freeRadius(const Eigen::Vector3d& point) const;
   // What the centre ray of output pixel (u, v) meets from a base pose.
   RayHit castPixel(const Pose2& base, int u, int v) const;
 
  private:
   void buildSkip();
-  void renderRows(const Eigen::Isometry3d& cam, cv::Mat& img, int first, int stride) const;
+  // As trace(), skipping the first t_start metres (which must hold no solid voxel).
+  RayHit trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+               double t_start) const;
+  void renderRows(const Eigen::Isometry3d& cam, double t_start, cv::Mat& img, int first,
+                  int stride) const;
   std::uint32_t shadeHit(const RayHit& hit, const Eigen::Vector3d& dir) const;
 
   const World& world_;

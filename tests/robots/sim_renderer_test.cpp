@@ -183,6 +183,15 @@ TEST(Renderer, OffsetAndMountHeightPlaceTheCamera) {
   EXPECT_NEAR(hit.distance, 1.5, 1e-4);
 }
 
+TEST(Renderer, FreeRadiusIsTheDistanceToTheNearestVoxel) {
+  const World w = test::wallAhead(2.0, 1.0);  // face at x = 2, top at z = 1
+  const Renderer r(w, CameraConfig{});
+  EXPECT_NEAR(r.freeRadius({0, 0, 0.5}), 2.0, 1e-9);
+  EXPECT_NEAR(r.freeRadius({1.5, 3, 0.5}), 0.5, 1e-9);
+  EXPECT_NEAR(r.freeRadius({2.1, 0, 1.3}), 0.3, 1e-9) << "above the wall";
+  EXPECT_NEAR(r.freeRadius({2.1, 0, 0.5}), 0.0, 1e-9) << "inside it";
+}
+
 TEST(Renderer, ThreadsAndRunsGiveIdenticalImages) {
   GeneratorOptions g;
   g.style = WorldStyle::kOffice;
