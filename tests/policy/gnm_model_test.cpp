@@ -56,8 +56,9 @@ struct Fixture {
 fs::path fixtureRoot() {
   const fs::path root = GNM_MODEL_FIXTURES;
   if (!fs::exists(root / "READY")) {
-    const auto r = runCommand("bash " + shellQuote(test::sourcePath("tests/policy/make_fixtures.sh")) +
-                              " " + shellQuote(GNM_PYTHON) + " " + shellQuote(root.string()));
+    const auto r =
+        runCommand("bash " + shellQuote(test::sourcePath("tests/policy/make_fixtures.sh")) + " " +
+                   shellQuote(GNM_PYTHON) + " " + shellQuote(root.string()));
     EXPECT_EQ(r.exit_code, 0) << r.out;
   }
   return root;
@@ -176,8 +177,9 @@ class BadBundle : public ::testing::Test {
  protected:
   // A private copy of a good bundle, for each test to break in its own way.
   void SetUp() override {
-    dir_ = test::tempDir("gnm_bad_bundle_" +
-                         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        test::tempDir("gnm_bad_bundle_" +
+                      std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     const fs::path good = fixtureRoot() / "crop";
     for (const char* f : {"model.yaml", "model.obs.onnx", "model.goal.onnx"})
       fs::copy_file(good / f, dir_ / f);
@@ -218,7 +220,8 @@ TEST_F(BadBundle, YamlThatDisagreesWithTheGraphIsRejected) {
   const YAML::Node y = YAML::LoadFile(yaml());
   const int enc = y["obs_encoding_size"].as<int>();
   // The sizes stay consistent inside the yaml, so only the graph can contradict them.
-  rewrite("obs_encoding_size: " + std::to_string(enc), "obs_encoding_size: " + std::to_string(enc + 1));
+  rewrite("obs_encoding_size: " + std::to_string(enc),
+          "obs_encoding_size: " + std::to_string(enc + 1));
   std::string text;
   {
     std::ifstream in(yaml());
@@ -226,7 +229,8 @@ TEST_F(BadBundle, YamlThatDisagreesWithTheGraphIsRejected) {
     ss << in.rdbuf();
     text = ss.str();
   }
-  for (size_t pos = 0; (pos = text.find(", " + std::to_string(enc) + "]", pos)) != std::string::npos;)
+  for (size_t pos = 0;
+       (pos = text.find(", " + std::to_string(enc) + "]", pos)) != std::string::npos;)
     text.replace(pos, std::to_string(enc).size() + 3, ", " + std::to_string(enc + 1) + "]");
   std::ofstream(yaml()) << text;
   try {
