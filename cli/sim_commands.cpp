@@ -512,8 +512,9 @@ void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
         const auto frame = r.nextFrame(1.0);
         if (!frame) continue;
         ++frames;
+        // (The keyboard's preview shows collisions itself; a log line would scribble over it.)
         for (const auto& e : r.pollEvents())
-          if (e.kind == RobotEvent::Kind::kCollision)
+          if (e.kind == RobotEvent::Kind::kCollision && o->teleop != "keyboard")
             spdlog::warn("t {:.2f} s: {}", e.stamp, e.message);
         if (log.is_open()) {
           const Pose2 p = truth.truePose();
