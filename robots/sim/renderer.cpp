@@ -337,44 +337,62 @@ RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
 }
 
 double Renderer::freeRadius(const Eigen::Vector3d& p) const {
-  // Rings of bricks around the point's brick, nearest first; a brick in ring n is at least
-  // (n - 1) bricks away, so once that exceeds the best distance found, it is exact.
+  // The brick table knows how many rings of bricks around the point's brick are empty (d: a
+  // brick in ring n is at least (n - 1) bricks away). The voxels of the next few rings give the
+  // exact distance; beyond those, the rings' own bound does.
   const VoxelGrid& g = world_.solid();
   const double res = g.resolution();
   constexpr int B = VoxelGrid::kBrick;
+  constexpr int kExactRings = 3;  // rings of bricks searched voxel by voxel
+  constexpr int kFarRing = 6;     // nearer than this many bricks: search; farther: the bound
   const Eigen::Vector3d q = p / res - g.minIndex().cast<double>();  // grid-local voxel units
   const Eigen::Vector3i nb = g.bricks();
   const Eigen::Vector3i c(static_cast<int>(std::floor(q.x() / B)),
                           static_cast<int>(std::floor(q.y() / B)),
                           static_cast<int>(std::floor(q.z() / B)));
   const double cap = options_.max_range / res;
-  double best = cap;
-  const int max_ring = static_cast<int>(cap / B) + 2;
-  for (int n = 0; n <= max_ring && (n - 1) * B < best; ++n) {
-    for (int bz = c.z() - n; bz <= c.z() + n; ++bz)
-      for (int by = c.y() - n; by <= c.y() + n; ++by)
-        for (int bx = c.x() - n; bx <= c.x() + n; ++bx) {
-          if (std::max({std::abs(bx - c.x()), std::abs(by - c.y()), std::abs(bz - c.z())}) != n)
-            continue;
-          if (bx < 0 || by < 0 || bz < 0 || bx >= nb.x() || by >= nb.y() || bz >= nb.z()) continue;
-          const std::int32_t id =
-              g.brickTable()[(static_cast<std::size_t>(bz) * nb.y() + by) * nb.x() + bx];
-          if (id < 0) continue;
-          const std::uint64_t* mask = g.brickMask(id);
-          for (int s = 0; s < VoxelGrid::kBrickVoxels; ++s) {
-            if (!((mask[s >> 6] >> (s & 63)) & 1u)) continue;
-            const int vx = bx * B + (s & (B - 1)),
-                      vy = by * B + ((s >> VoxelGrid::kBrickBits) & (B - 1)),
-                      vz = bz * B + (s >> (2 * VoxelGrid::kBrickBits));
-            // Distance from q to the voxel's cube.
-            const double dx = std::max({vx - q.x(), 0.0, q.x() - (vx + 1)});
-            const double dy = std::max({vy - q.y(), 0.0, q.y() - (vy + 1)});
-            const double dz = std::max({vz - q.z(), 0.0, q.z() - (vz + 1)});
-            best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
-          }
-        }
+  auto inGrid = [&](int x, int y, int z) {
+    return x >= 0 && y >= 0 && z >= 0 && x < nb.x() && y < nb.y() && z < nb.z();
+  };
+  int d = 0;  // empty rings around the point's brick
+  if (inGrid(c.x(), c.y(), c.z())) {
+    const std::int32_t cell =
+        cells_[(static_cast<std::size_t>(c.z()) * nb.y() + c.y()) * nb.x() + c.x()];
+    d = cell >= 0 ? 0 : -cell;
+  } else {
+    return 0.0;  // outside the grid: no shortcut
   }
-  return best * res;
+  if (d >= kFarRing) return std::min(cap, static_cast<double>((d - 1) * B)) * res;
+  double best = cap;
+  auto visitBrick = [&](int bx, int by, int bz) {
+    if (!inGrid(bx, by, bz)) return;
+    const std::int32_t id =
+        g.brickTable()[(static_cast<std::size_t>(bz) * nb.y() + by) * nb.x() + bx];
+    if (id < 0) return;
+    const std::uint64_t* mask = g.brickMask(id);
+    for (int s = 0; s < VoxelGrid::kBrickVoxels; ++s) {
+      if (!((mask[s >> 6] >> (s & 63)) & 1u)) continue;
+      const int vx = bx * B + (s & (B - 1)), vy = by * B + ((s >> VoxelGrid::kBrickBits) & (B - 1)),
+                vz = bz * B + (s >> (2 * VoxelGrid::kBrickBits));
+      const double dx = std::max({vx - q.x(), 0.0, q.x() - (vx + 1)});
+      const double dy = std::max({vy - q.y(), 0.0, q.y() - (vy + 1)});
+      const double dz = std::max({vz - q.z(), 0.0, q.z() - (vz + 1)});
+      best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  };
+  int last = d - 1;
+  for (int n = d; n < d + kExactRings && (n - 1) * B < best; ++n) {
+    // The surface of the cube of bricks at Chebyshev distance n.
+    for (int dz = -n; dz <= n; ++dz)
+      for (int dy = -n; dy <= n; ++dy) {
+        const bool face = std::abs(dz) == n || std::abs(dy) == n;
+        for (int dx = -n; dx <= n; dx += face || n == 0 ? 1 : 2 * n)
+          visitBrick(c.x() + dx, c.y() + dy, c.z() + dz);
+      }
+    last = n;
+  }
+  // Bricks beyond the last ring searched are at least `last` bricks away.
+  return std::min(best, static_cast<double>(std::max(0, last) * B)) * res;
 }
 
 RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,

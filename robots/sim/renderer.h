@@ -47,7 +47,7 @@ class Renderer {
   static constexpr int kMaxSide = 1024;  // pixels per side the simulator renders
 
   // Throws InputError if the camera is one the renderer can't do; `where` names it in the message
-  // (e.g. "robot.yaml").
+  // (e.g. "robot.yaml"). The world must outlive the renderer (it is read, not copied).
   Renderer(const World& world, const CameraConfig& camera, RenderOptions options = {},
            const std::string& where = "camera");
   static void checkSupported(const CameraConfig& camera, const std::string& where);

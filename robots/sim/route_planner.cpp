@@ -60,7 +60,10 @@ std::string pt(const Eigen::Vector2d& p) { return "(" + fmt(p.x()) + ", " + fmt(
 }  // namespace
 
 RoutePlanner::RoutePlanner(const World& world, const RobotConfig& robot)
-    : world_(world), radius_(robot.geometry.radius), map_(world, bodyBand(robot)) {}
+    : world_name_(world.name()),
+      bounds_(world.bounds()),
+      radius_(robot.geometry.radius),
+      map_(world, bodyBand(robot)) {}
 
 Route RoutePlanner::plan(const RouteRequest& req) const {
   const double need = radius_ + req.margin;
@@ -74,7 +77,7 @@ Route RoutePlanner::plan(const RouteRequest& req) const {
     for (const auto& [name, p] : {std::pair{"--from", *req.from}, std::pair{"--to", *req.to}}) {
       if (!map_.inside(p.x(), p.y()))
         throw InputError(std::string("route ") + name + " " + pt(p) + " is outside world '" +
-                         world_.name() + "'");
+                         world_name_ + "'");
       const double c = map_.clearance(p.x(), p.y());
       if (c < need)
         throw InputError(std::string("route ") + name + " " + pt(p) +
@@ -89,7 +92,7 @@ Route RoutePlanner::plan(const RouteRequest& req) const {
     grid_length = geo.at<float>(gc.y(), gc.x());
     if (grid_length < 0)
       throw std::runtime_error("no route from " + pt(from) + " to " + pt(to) + " in world '" +
-                               world_.name() + "': they are not connected for a robot of radius " +
+                               world_name_ + "': they are not connected for a robot of radius " +
                                fmt(radius_) + " m");
   } else {
     if (!(req.length > 0)) throw InputError("route: --length must be > 0");
@@ -136,15 +139,15 @@ Route RoutePlanner::plan(const RouteRequest& req) const {
       }
     }
     if (best_err > 1e299)
-      throw std::runtime_error("no route: world '" + world_.name() +
+      throw std::runtime_error("no route: world '" + world_name_ +
                                "' has no free space for a robot of radius " + fmt(radius_) + " m");
     if (best_err > 0.15 * req.length)
       spdlog::warn("route: no route of about {} m in world '{}'; the closest found is {:.1f} m",
-                   req.length, world_.name(), grid_length);
+                   req.length, world_name_, grid_length);
   }
 
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const WorldBounds b = world_.bounds();
+  const WorldBounds& b = bounds_;
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, b.min_x);

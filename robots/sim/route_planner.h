@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/pose.h"
@@ -40,6 +41,7 @@ struct Route {
 // only tools that stand in for a human may use it (never the navigator).
 class RoutePlanner {
  public:
+  // Keeps what it needs of the world (its occupancy for the robot), not the world itself.
   RoutePlanner(const World& world, const RobotConfig& robot);
 
   // InputError for endpoints outside the world or in obstacles; std::runtime_error when there
@@ -48,7 +50,8 @@ class RoutePlanner {
   const OccupancyMap& map() const { return map_; }
 
  private:
-  const World& world_;
+  std::string world_name_;
+  WorldBounds bounds_;
   double radius_;
   OccupancyMap map_;
 };

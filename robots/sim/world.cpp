@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cctype>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -82,6 +83,54 @@ TreeHeader readHeader(std::istream& in, const std::string& path) {
     if (!in) corrupt(path, "broken header");
   }
   corrupt(path, "header ends before 'data'");
+}
+
+constexpr int kTreeDepth = 16;
+
+// Walks the node records of a tree's data as OctoMap writes them, without building anything:
+// text (.ot) records are a node's data (`node_bytes` - 1 bytes) and a byte of child flags, in
+// depth-first order; binary (.bt) records are two bytes of 2-bit child codes for each node that
+// has children. Returns the number of nodes; a corrupt InputError if the records run out, nest
+// deeper than an octree can, or leave bytes over.
+std::size_t checkTreeData(const std::string& data, bool binary, int node_bytes,
+                          const std::string& path) {
+  std::size_t pos = 0, nodes = 1;
+  auto need = [&](std::size_t n) {
+    if (pos + n > data.size()) corrupt(path, "the tree data ends early (truncated file)");
+  };
+  auto visit = [&](auto&& self, int depth) -> void {
+    // A text record exists for every node (leaves at depth 16); a binary one only for nodes
+    // with children, which a depth-16 node cannot have.
+    if (depth > kTreeDepth || (binary && depth == kTreeDepth))
+      corrupt(path, "the tree nests deeper than an octree can (corrupt file)");
+    if (binary) {
+      need(2);
+      const unsigned char a = static_cast<unsigned char>(data[pos]),
+                          b = static_cast<unsigned char>(data[pos + 1]);
+      pos += 2;
+      int inner[8], n_inner = 0;
+      for (int i = 0; i < 8; ++i) {
+        const unsigned char byte = i < 4 ? a : b;
+        const int code = (byte >> ((i % 4) * 2)) & 3;  // bit 2i: low, bit 2i+1: high
+        if (code != 0) ++nodes;
+        if (code == 3) inner[n_inner++] = i;
+      }
+      for (int n = 0; n < n_inner; ++n) self(self, depth + 1);
+    } else {
+      need(static_cast<std::size_t>(node_bytes));
+      const unsigned char children = static_cast<unsigned char>(data[pos + node_bytes - 1]);
+      pos += static_cast<std::size_t>(node_bytes);
+      for (int i = 0; i < 8; ++i)
+        if (children & (1u << i)) {
+          ++nodes;
+          self(self, depth + 1);
+        }
+    }
+  };
+  visit(visit, 0);
+  while (pos < data.size() && std::isspace(static_cast<unsigned char>(data[pos]))) ++pos;
+  if (pos != data.size()) corrupt(path, "unexpected bytes after the tree data (corrupt file)");
+  return nodes;
 }
 
 // Occupied leaves of any OctoMap tree as (lowest-corner index, side in voxels, colour) calls.
@@ -187,21 +236,26 @@ World World::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("world file '" + path + "' cannot be opened for reading");
   const TreeHeader h = readHeader(in, path);
-
-  auto check = [&](const auto& tree) {
-    if (in.fail() && !in.eof()) corrupt(path, "the tree data cannot be read");
-    if (in.fail()) corrupt(path, "the tree data ends early (truncated file)");
-    if (h.size != 0 && tree.size() != h.size) {
+  // OctoMap's readers recurse on whatever bytes they get (a truncated or damaged file sends them
+  // into unbounded recursion), so the tree's structure is checked here first, then handed over.
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (h.id == "ColorOcTree" || h.id == "OcTree") {
+    const std::size_t nodes = checkTreeData(data, h.binary, h.id == "ColorOcTree" ? 8 : 5, path);
+    if (h.size != 0 && nodes != h.size) {
       std::ostringstream os;
-      os << "the header says " << h.size << " nodes but the data holds " << tree.size()
+      os << "the header says " << h.size << " nodes but the data holds " << nodes
          << " (corrupt file)";
       corrupt(path, os.str());
     }
+  }
+  std::istringstream body(data);
+  auto check = [&](const auto&) {
+    if (body.fail()) corrupt(path, "the tree data cannot be read");
   };
   Loaded loaded = [&]() -> Loaded {
     if (h.id == "ColorOcTree" && !h.binary) {
       octomap::ColorOcTree tree(h.res);
-      if (h.size > 0) tree.readData(in);
+      if (h.size > 0) tree.readData(body);
       check(tree);
       return worldFromTree(tree, h.res, path, [](const octomap::ColorOcTreeNode* n, int, int) {
         const auto c = n->getColor();
@@ -212,9 +266,9 @@ World World::load(const std::string& path) {
       octomap::OcTree tree(h.res);
       if (h.size > 0) {
         if (h.binary)
-          tree.readBinaryData(in);
+          tree.readBinaryData(body);
         else
-          tree.readData(in);
+          tree.readData(body);
       }
       check(tree);
       return worldFromTree(tree, h.res, path, [](const octomap::OcTreeNode*, int k, int top) {

@@ -184,9 +184,12 @@ TEST(Renderer, OffsetAndMountHeightPlaceTheCamera) {
 }
 
 TEST(Renderer, FreeRadiusIsTheDistanceToTheNearestVoxel) {
+  // Exact near voxels, a lower bound (within two bricks) far from them.
   const World w = test::wallAhead(2.0, 1.0);  // face at x = 2, top at z = 1
   const Renderer r(w, CameraConfig{});
-  EXPECT_NEAR(r.freeRadius({0, 0, 0.5}), 2.0, 1e-9);
+  EXPECT_LE(r.freeRadius({0, 0, 0.5}), 2.0 + 1e-9);
+  EXPECT_GE(r.freeRadius({0, 0, 0.5}), 2.0 - 2 * VoxelGrid::kBrick * test::kRes);
+  EXPECT_NEAR(r.freeRadius({1.2, 3, 0.5}), 0.8, 1e-9);
   EXPECT_NEAR(r.freeRadius({1.5, 3, 0.5}), 0.5, 1e-9);
   EXPECT_NEAR(r.freeRadius({2.1, 0, 1.3}), 0.3, 1e-9) << "above the wall";
   EXPECT_NEAR(r.freeRadius({2.1, 0, 0.5}), 0.0, 1e-9) << "inside it";

@@ -141,6 +141,17 @@ TEST(World, CorruptFilesAreNamedInputErrors) {
       {"badtype.ot", "# Octomap OcTree file\nid CountingOcTree\nsize 1\nres 0.05\ndata\n",
        "unsupported tree type"},
       {"nores.ot", "# Octomap OcTree file\nid ColorOcTree\nsize 1\ndata\n", "res"},
+      {"deep.ot",
+       "# Octomap OcTree file\nid ColorOcTree\nsize 40\nres 0.05\ndata\n" +
+           std::string(40 * 8, '\x01'),
+       "nests deeper"},
+      {"extra.ot", full + "garbage", "unexpected bytes"},
+      {"deep.bt",
+       "# Octomap OcTree binary file\nid OcTree\nsize 40\nres 0.05\ndata\n" +
+           std::string(80, '\x03'),
+       "nests deeper"},
+      {"short.bt", "# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.05\ndata\n\x0f",
+       "truncated"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
