@@ -397,37 +397,40 @@ double Renderer::freeRadius(const Eigen::Vector3d& p) const {
 
 RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                        double t_start) const {
-  RayHit hit;
-  if (dir.squaredNorm() < 0.5) return hit;  // no ray
+  if (dir.squaredNorm() < 0.5) return RayHit{};  // no ray
   const VoxelGrid& g = world_.solid();
   const double res = g.resolution();
-  double t_limit = options_.max_range;
-  const bool to_ground = dir.z() < 0 && origin.z() >= 0;
-  const double t_ground =
-      to_ground ? -origin.z() / dir.z() : std::numeric_limits<double>::infinity();
-  t_limit = std::min(t_limit, t_ground);
   const float o[3] = {static_cast<float>(origin.x() / res - g.minIndex().x()),
                       static_cast<float>(origin.y() / res - g.minIndex().y()),
                       static_cast<float>(origin.z() / res - g.minIndex().z())};
   const float d[3] = {static_cast<float>(dir.x()), static_cast<float>(dir.y()),
                       static_cast<float>(dir.z())};
+  return traceVoxels(o, static_cast<float>(origin.z() / res), d,
+                     static_cast<float>(std::max(0.0, t_start / res - kStartBack)));
+}
+
+RayHit Renderer::traceVoxels(const float o[3], float height, const float d[3], float t0) const {
+  // Grid-local voxel units throughout; `height` is the origin's height above the ground in voxels.
+  const VoxelGrid& g = world_.solid();
+  const double res = g.resolution();
+  RayHit hit;
+  const float range = static_cast<float>(options_.max_range / res);
+  const bool to_ground = d[2] < 0 && height >= 0;
+  const float t_ground = to_ground ? -height / d[2] : kInf;
   LocalHit lh;
-  const float t0 = static_cast<float>(std::max(0.0, t_start / res - kStartBack));
-  if (traceLocal(g, cells_.data(), o, d, t0, static_cast<float>(t_limit / res), &lh)) {
+  if (traceLocal(g, cells_.data(), o, d, t0, std::min(range, t_ground), &lh)) {
     hit.kind = RayHit::Kind::kVoxel;
     hit.distance = lh.t * res;
     hit.voxel = Eigen::Vector3i(lh.v[0], lh.v[1], lh.v[2]) + g.minIndex();
     hit.color = lh.color;
-    // The entered face points against the ray along its axis.
-    hit.face_axis = lh.axis;
+    hit.face_axis = lh.axis;  // the entered face points against the ray along this axis
     return hit;
   }
-  if (to_ground && t_ground <= options_.max_range) {
-    const Eigen::Vector3d p = origin + dir * t_ground;
-    const int i = fastFloor(static_cast<float>(p.x() / res)),
-              j = fastFloor(static_cast<float>(p.y() / res));
+  if (to_ground && t_ground <= range) {
+    const float px = o[0] + d[0] * t_ground, py = o[1] + d[1] * t_ground;
+    const int i = fastFloor(px) + g.minIndex().x(), j = fastFloor(py) + g.minIndex().y();
     hit.kind = RayHit::Kind::kGround;
-    hit.distance = t_ground;
+    hit.distance = t_ground * res;
     hit.voxel = Eigen::Vector3i(i, j, -1);
     hit.face_axis = 2;
     const std::uint32_t c = world_.groundAt(i, j);
@@ -435,9 +438,10 @@ RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
       hit.color = c;
     } else {
       // Earth beyond the world: half-metre patches of slightly different brightness.
-      const int pi = static_cast<int>(std::floor(p.x() * 2)),
-                pj = static_cast<int>(std::floor(p.y() * 2));
-      hit.color = shade(kOutsideGround, 0.92 + 0.16 * hashUnit(pi, pj, 7, kJitterSeed));
+      const double x = (px + g.minIndex().x()) * res, y = (py + g.minIndex().y()) * res;
+      hit.color = shade(kOutsideGround, 0.92 + 0.16 * hashUnit(static_cast<int>(std::floor(x * 2)),
+                                                               static_cast<int>(std::floor(y * 2)),
+                                                               7, kJitterSeed));
     }
     return hit;
   }
@@ -446,10 +450,10 @@ RayHit Renderer::trace(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
   return hit;
 }
 
-std::uint32_t Renderer::shadeHit(const RayHit& hit, const Eigen::Vector3d& dir) const {
+std::uint32_t Renderer::shadeHit(const RayHit& hit, const float dir[3]) const {
   if (hit.kind == RayHit::Kind::kNone) return rgb(0, 0, 0);
   if (hit.kind == RayHit::Kind::kSky) {
-    const double up = std::clamp(dir.z(), 0.0, 1.0);
+    const float up = std::clamp(dir[2], 0.0f, 1.0f);
     return mix(kSkyHorizon, kSkyZenith, std::sqrt(up));
   }
   float light = 1.0f;
@@ -488,19 +492,27 @@ RayHit Renderer::castPixel(const Pose2& base, int u, int v) const {
 
 void Renderer::renderRows(const Eigen::Isometry3d& cam, double t_start, cv::Mat& img, int first,
                           int stride) const {
+  const VoxelGrid& g = world_.solid();
+  const double res = g.resolution();
   const Eigen::Matrix3f rot = cam.linear().cast<float>();
-  const Eigen::Vector3d origin = cam.translation();
+  const Eigen::Vector3d p = cam.translation();
+  const float o[3] = {static_cast<float>(p.x() / res - g.minIndex().x()),
+                      static_cast<float>(p.y() / res - g.minIndex().y()),
+                      static_cast<float>(p.z() / res - g.minIndex().z())};
+  const float height = static_cast<float>(p.z() / res);
+  const float t0 = static_cast<float>(std::max(0.0, t_start / res - kStartBack));
   for (int v = first; v < height_; v += stride) {
     cv::Vec3b* row = img.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < width_; ++u) {
-      const float* r = &rays_[(static_cast<std::size_t>(v) * width_ + u) * 3];
-      const Eigen::Vector3f dc(r[0], r[1], r[2]);
-      if (dc.squaredNorm() < 0.5f) {
+    const float* r = &rays_[static_cast<std::size_t>(v) * width_ * 3];
+    for (int u = 0; u < width_; ++u, r += 3) {
+      if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < 0.5f) {
         row[u] = cv::Vec3b(0, 0, 0);
         continue;
       }
-      const Eigen::Vector3d dw = (rot * dc).cast<double>();
-      const std::uint32_t c = shadeHit(trace(origin, dw, t_start), dw);
+      const float d[3] = {rot(0, 0) * r[0] + rot(0, 1) * r[1] + rot(0, 2) * r[2],
+                          rot(1, 0) * r[0] + rot(1, 1) * r[1] + rot(1, 2) * r[2],
+                          rot(2, 0) * r[0] + rot(2, 1) * r[1] + rot(2, 2) * r[2]};
+      const std::uint32_t c = shadeHit(traceVoxels(o, height, d, t0), d);
       row[u] = cv::Vec3b(static_cast<uchar>(blue(c)), static_cast<uchar>(green(c)),
                          static_cast<uchar>(red(c)));
     }

@@ -77,7 +77,9 @@ class Renderer {
                double t_start) const;
   void renderRows(const Eigen::Isometry3d& cam, double t_start, cv::Mat& img, int first,
                   int stride) const;
-  std::uint32_t shadeHit(const RayHit& hit, const Eigen::Vector3d& dir) const;
+  // A ray in grid-local voxel units from o (height: above the ground, in voxels), from t0.
+  RayHit traceVoxels(const float o[3], float height, const float d[3], float t0) const;
+  std::uint32_t shadeHit(const RayHit& hit, const float dir[3]) const;
 
   const World& world_;
   CameraConfig camera_;
