@@ -72,8 +72,6 @@ void BM_Render(benchmark::State& state) {
     r.render(s.poses[n++ % kPoses], img);
     benchmark::DoNotOptimize(img.data);
   }
-  state.counters["ms_per_frame"] = benchmark::Counter(
-      state.iterations() * 1e-3, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(toString(static_cast<WorldStyle>(state.range(0)))) +
                  (state.range(1) ? " fisheye" : " pinhole"));
 }
@@ -106,8 +104,6 @@ void BM_CastRay(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(img.data);
   }
-  state.counters["ms_per_frame"] = benchmark::Counter(
-      state.iterations() * 1e-3, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(toString(static_cast<WorldStyle>(state.range(0)))) +
                  (state.range(1) ? " fisheye" : " pinhole"));
 }
