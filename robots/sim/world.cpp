@@ -2,6 +2,7 @@
 
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -313,6 +314,12 @@ std::unique_ptr<octomap::ColorOcTree> World::toOcTree() const {
 
 void World::save(const std::string& path) const {
   const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".ot" && ext != ".bt")
+    throw InputError("world file '" + path + "': expected a .ot (colours) or .bt name");
+  // Written next to the target and renamed over it, so a reader (or a second writer) never sees
+  // a half-written tree.
+  const std::string partial = path + ".partial." + std::to_string(::getpid());
+  bool written = false;
   if (ext == ".bt") {
     octomap::OcTree tree(resolution());
     const float occ = tree.getClampingThresMaxLog();
@@ -327,12 +334,16 @@ void World::save(const std::string& path) const {
         if (occupied(ground_[std::size_t(ly) * solid_.size().x() + lx]))
           for (int k = -kGroundLayers; k < 0; ++k) put(m.x() + lx, m.y() + ly, k);
     tree.updateInnerOccupancy();
-    if (!tree.writeBinary(path)) throw InputError("cannot write world file '" + path + "'");
-    return;
+    written = tree.writeBinary(partial);
+  } else {
+    written = toOcTree()->write(partial);
   }
-  if (ext != ".ot")
-    throw InputError("world file '" + path + "': expected a .ot (colours) or .bt name");
-  if (!toOcTree()->write(path)) throw InputError("cannot write world file '" + path + "'");
+  std::error_code ec;
+  if (written) std::filesystem::rename(partial, path, ec);
+  if (!written || ec) {
+    std::filesystem::remove(partial, ec);
+    throw InputError("cannot write world file '" + path + "'");
+  }
 }
 
 WorldBounds World::bounds() const {

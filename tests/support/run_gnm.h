@@ -1,9 +1,13 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -42,11 +46,32 @@ inline RunResult runGnm(const std::vector<std::string>& args) {
   return runCommand(cmd);
 }
 
-// A fresh folder for one test's files, under the build tree.
+// The folders tempDir made in this process; removed at exit when every test passed, kept for
+// a look otherwise (or always with GNM_KEEP_TEST_TMP=1).
+class TempDirs {
+ public:
+  static TempDirs& instance() {
+    static TempDirs dirs;
+    return dirs;
+  }
+  void add(const std::filesystem::path& dir) { dirs_.push_back(dir); }
+  ~TempDirs() {
+    if (std::getenv("GNM_KEEP_TEST_TMP") || ::testing::UnitTest::GetInstance()->Failed()) return;
+    std::error_code ec;
+    for (const auto& d : dirs_) std::filesystem::remove_all(d, ec);
+  }
+
+ private:
+  std::vector<std::filesystem::path> dirs_;
+};
+
+// A fresh folder for one test's files, under the build tree. CTest runs each test case as its
+// own process, several at once, so the folder is per process: two cases never share one.
 inline std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::path(GNM_TEST_TMP) / name;
+  const auto dir = std::filesystem::path(GNM_TEST_TMP) / (name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  TempDirs::instance().add(dir);
   return dir;
 }
 
