@@ -37,6 +37,11 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
                       "Share of trajectories that wander through several legs (the rest are goal-directed)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  collect->add_option("--steer-noise", o->steer_noise,
+                      "Operator steering wander, up to this fraction of max_w (drifts and "
+                      "corrections for closed-loop training; 0: a perfect tracker)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   collect->add_option("--test-fraction", o->test_fraction, "Share of the worlds held out for testing")
       ->capture_default_str();
   collect->add_option("--max-seconds", o->max_seconds, "Simulated seconds per trajectory at most")
@@ -72,6 +77,9 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
         JsonWriter j;
         j.beginObject().field("out", o->out).field("trajectories", s.trajectories);
         j.field("resumed", s.resumed).field("dropped", s.dropped).field("frames", s.frames);
+        j.key("dropped_because").beginObject();
+        for (const auto& [why, n] : s.dropped_because) j.field(why, n);
+        j.endObject();
         j.field("seconds", secs).key("datasets").beginArray();
         for (const auto& d : s.datasets)
           j.beginObject().field("name", d.name).field("train", d.train).field("test", d.test)
@@ -83,6 +91,11 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
         ctx.out << "wrote " << o->out << ": " << s.trajectories << " trajectories (" << s.resumed
                 << " from an earlier run, " << s.dropped << " dropped as too short), " << s.frames
                 << " frames in " << std::fixed << std::setprecision(0) << secs << " s\n";
+        if (!s.dropped_because.empty()) {
+          ctx.out << "dropped drives ended by:";
+          for (const auto& [why, n] : s.dropped_because) ctx.out << " " << why << " " << n << ";";
+          ctx.out << "\n";
+        }
         ctx.out << "train worlds " << s.train_worlds.size() << ", test worlds " << s.test_worlds.size()
                 << "\n";
         for (const auto& d : s.datasets)

@@ -29,6 +29,13 @@ namespace {
 constexpr const char* kSidecar = "gnm_traj.yaml";  // per trajectory: frames and path length
 constexpr int kLegsPerExploration = 3;
 constexpr int kEndpointTries = 40;
+constexpr double kDropBeforeCollision_s = 1.5;
+constexpr double kWideMargin = 0.2;     // m beyond the radius that routes keep when they can
+constexpr double kNarrowMargin = 0.05;  // and when they cannot
+constexpr double kMaxLookahead = 1.2;     // m: longer ones cut corners into door frames
+constexpr double kSlowClearance = 0.6;    // m of free space beyond the radius below which the operator slows
+constexpr double kMinSpeedFraction = 0.35;
+constexpr double kQuietClearance = 0.25;  // m of free space beyond the radius below which the wander fades
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   std::uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
@@ -57,6 +64,7 @@ struct Job {
 struct TrajectoryResult {
   int frames = 0;
   double length = 0;  // metres between consecutive samples, summed
+  std::string ended = "no route";  // why the drive ended
 };
 
 // A random free point at least `radius` from obstacles, or nullopt.
@@ -74,8 +82,10 @@ std::optional<Eigen::Vector2d> randomFreePoint(const sim::OccupancyMap& map, dou
 // legs between random places (sharper turns where the legs meet).
 std::optional<sim::Route> planRoute(const sim::RoutePlanner& planner, const sim::World& world,
                                     const RobotConfig& robot, const CollectOptions& o,
-                                    std::mt19937_64& rng, bool explore) {
-  const double margin = 0.05;
+                                    std::mt19937_64& rng, bool explore, double attempt_margin) {
+  // Routes keep a wide berth where the world allows (a tracker cuts corners by more than a few
+  // centimetres), a narrow one where it must (doors).
+  const double margin = attempt_margin;
   const double radius = robot.geometry.radius + margin + 0.05;
   if (!explore) {
     for (int attempt = 0; attempt < 4; ++attempt) {
@@ -131,7 +141,8 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const RobotConfig& robot = *job.robot;
   const bool explore = unit(rng) < o.exploration_fraction;
-  const auto route = planRoute(planner, *world, robot, o, rng, explore);
+  auto route = planRoute(planner, *world, robot, o, rng, explore, kWideMargin);
+  if (!route) route = planRoute(planner, *world, robot, o, rng, explore, kNarrowMargin);
   if (!route) return {};
 
   TeleopPath path;
@@ -141,7 +152,7 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   const double speed = robot.max_v * (0.6 + 0.4 * unit(rng));
   path.speed = speed;
   // Short lookaheads track tightly (sharp turns); long ones cut corners smoothly.
-  path.lookahead = std::clamp(speed * (1.0 + 2.0 * unit(rng)), 0.3, 2.5);
+  path.lookahead = std::clamp(speed * (1.0 + 2.0 * unit(rng)), 0.3, kMaxLookahead);
   if (robot.drive == DriveType::kAckermann) path.lookahead = std::max(path.lookahead, robot.geometry.wheelbase * 1.5);
 
   sim::SimOptions sim_options;
@@ -154,17 +165,39 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   sim::SimRobot sim(robot, sim_options);
   sim.start();
   PathTeleop teleop(path, robot, [&sim] { return sim.truePose(); });
+  const double noise_level = o.steer_noise * unit(rng) * robot.max_w;
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  double swerve = 0.0;  // the Ornstein-Uhlenbeck state, rad/s
+  const double step_s = 1.0 / robot.frame_rate;
+  const double keep = std::exp(-step_s / std::max(1e-3, o.steer_noise_tau));
 
   std::vector<double> xy, yaw;
   const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality};
   TrajectoryResult result;
+  result.ended = "time limit";
   Pose2 last;
   while (sim.trueTime() <= o.max_seconds) {
     const auto frame = sim.nextFrame(1.0);
-    if (!frame) break;  // (dropped frames are off in data collection)
+    if (!frame) {  // (dropped frames are off in data collection)
+      result.ended = "no frame";
+      break;
+    }
     bool collided = false;
     for (const auto& e : sim.pollEvents()) collided |= e.kind == RobotEvent::Kind::kCollision;
-    if (collided) break;
+    if (collided) {
+      // The last moments before a crash teach driving into things: drop them.
+      const int drop = std::min<int>(result.frames, int(std::ceil(kDropBeforeCollision_s * robot.frame_rate)));
+      for (int i = result.frames - drop; i < result.frames; ++i)
+        fs::remove(dir / (std::to_string(i) + ".jpg"));
+      result.frames -= drop;
+      xy.resize(2 * std::size_t(result.frames));
+      yaw.resize(std::size_t(result.frames));
+      result.length = 0;
+      for (int i = 1; i < result.frames; ++i)
+        result.length += std::hypot(xy[2 * i] - xy[2 * i - 2], xy[2 * i + 1] - xy[2 * i - 1]);
+      result.ended = "collision";
+      break;
+    }
     const Pose2 pose = sim.truePose();
     if (!cv::imwrite((dir / (std::to_string(result.frames) + ".jpg")).string(), frame->image, jpeg))
       throw std::runtime_error("cannot write frames under " + dir.string());
@@ -174,8 +207,25 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
     if (result.frames > 0) result.length += last.distanceTo(pose);
     last = pose;
     ++result.frames;
-    const auto cmd = teleop.next(*frame);
-    if (!cmd) break;
+    auto cmd = teleop.next(*frame);
+    if (!cmd) {
+      result.ended = teleop.outcomeName();
+      break;
+    }
+    // Like a careful operator, slow down where it is tight: v and w scale together, so the arc
+    // stays the one the tracker chose while the base's lag and acceleration limits matter less.
+    const double room = planner.map().clearance(pose.x(), pose.y()) - robot.geometry.radius;
+    const double slow = std::clamp(room / kSlowClearance, kMinSpeedFraction, 1.0);
+    cmd->v *= slow;
+    cmd->vy *= slow;
+    cmd->w *= slow;
+    if (noise_level > 0) {
+      swerve = keep * swerve + noise_level * std::sqrt(1.0 - keep * keep) * gauss(rng);
+      // The operator sees the world: wander in the open, track tightly near obstacles (doors),
+      // so that the drifts rarely end in a crash.
+      const double damp = std::clamp((room - kQuietClearance) / kQuietClearance, 0.0, 1.0);
+      cmd->w = std::clamp(cmd->w + damp * swerve, -robot.max_w, robot.max_w);
+    }
     sim.command(*cmd);
   }
   sim.stop();
@@ -301,7 +351,8 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
         e << YAML::BeginMap << YAML::Key << "frames" << YAML::Value << result.frames << YAML::Key
           << "length" << YAML::Value << result.length << YAML::Key << "world" << YAML::Value
           << job.world_name << YAML::Key << "robot" << YAML::Value << job.robot->name << YAML::Key
-          << "seed" << YAML::Value << job.seed << YAML::EndMap;
+          << "seed" << YAML::Value << job.seed << YAML::Key << "ended" << YAML::Value
+          << result.ended << YAML::EndMap;
         std::ofstream(tmp / kSidecar) << e.c_str() << "\n";
         fs::remove_all(dir);
         fs::rename(tmp, dir);
@@ -310,6 +361,7 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
         fs::remove_all(tmp);
         ++p.dropped;
         ++summary.dropped;
+        ++summary.dropped_because[result.ended];
       }
     }
     if (have) {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,12 @@ struct CollectOptions {
   int trajectories = 4;          // per world and robot
   double route_length = 15.0;    // metres per trajectory (goal-directed; exploration chains legs)
   double exploration_fraction = 0.5;  // share of trajectories that wander through several legs
+  // The scripted operator's steering wanders: an Ornstein-Uhlenbeck perturbation of w of up to
+  // this fraction of max_w (each trajectory draws its own level in [0, steer_noise]), so the
+  // data holds drifts off the route and the corrections back, which a closed-loop policy needs
+  // and a perfect tracker never shows. 0 turns it off.
+  double steer_noise = 0.0;
+  double steer_noise_tau = 1.0;  // seconds: how long one swerve lasts
   double test_fraction = 0.2;    // share of the worlds held out for the test split
   double max_seconds = 300.0;    // simulated seconds per trajectory at most
   int min_frames = 20;           // shorter trajectories are dropped (context + horizon + margin)
@@ -47,6 +54,7 @@ struct CollectProgress {
 
 struct CollectSummary {
   int trajectories = 0, resumed = 0, dropped = 0;
+  std::map<std::string, int> dropped_because;  // why the dropped drives ended early
   long long frames = 0;
   std::vector<std::string> train_worlds, test_worlds;
   struct Dataset {
