@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,13 @@ struct RobotEvent {
   std::string message;
 };
 
+// The robot can no longer run: its bridge died, it stopped answering, its camera is gone. The
+// driver has already stopped (or landed) it when this is thrown; the message says why.
+class RobotFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // The one way to a robot, simulated or real: camera frames, velocity commands, odometry, stop.
 // A consumer (recorder, navigator) cannot tell the simulator from hardware through it.
 class Robot {
@@ -37,7 +45,8 @@ class Robot {
   // Connects, powers up, takes off: whatever the robot needs before frames and commands flow.
   virtual void start() = 0;
   // The next camera frame, at the config's frame_rate; nullopt when none arrives within
-  // timeout_s (seconds of the robot's clock). A simulator advances its time here.
+  // timeout_s (seconds of the robot's clock). A simulator advances its time here. Throws
+  // RobotFault once the robot cannot go on (the fault is also among pollEvents()).
   virtual std::optional<Frame> nextFrame(double timeout_s) = 0;
   // Sets the velocity to hold until the next command; drivers clamp it to the config's limits.
   virtual void command(const VelocityCommand& cmd) = 0;

@@ -14,8 +14,12 @@ const std::map<std::string, std::vector<std::string>>& driverKeys() {
   static const std::map<std::string, std::vector<std::string>> keys = {
       {"sim", {"realtime"}},
       {"process", {"command", "args", "startup_timeout", "camera"}},
-      {"tello", {"address", "command_port", "state_port", "video_url", "takeoff", "response_timeout"}},
-      {"ros", {"cmd_vel_topic", "image_topic", "odom_topic", "master_uri"}},
+      {"tello",
+       {"address", "command_port", "state_port", "video_port", "camera", "takeoff",
+        "response_timeout", "link_timeout", "rc_max", "min_battery"}},
+      {"ros",
+       {"cmd_vel_topic", "image_topic", "odom_topic", "master_uri", "node_name", "camera",
+        "startup_timeout"}},
   };
   return keys;
 }

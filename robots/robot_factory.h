@@ -13,9 +13,10 @@ struct SimOptions;
 
 // Makes the robot a config describes. With simulator options (a world, a start, ...) the robot
 // is simulated whatever its driver says, so any robot file drives in the simulator; without,
-// the config's driver decides. Only the sim driver exists so far: the other driver types
-// (process, tello, ros) arrive with the hardware issue, and asking for one is an InputError.
-// The result is started by the caller (Robot::start()).
+// the config's driver decides: `process` (a bridge program, robots/drivers/process_robot.h),
+// `tello` (robots/drivers/tello_robot.h) or `ros` (robots/drivers/ros_robot.h, when gnm was
+// built with roscpp; an InputError saying so otherwise). The result is started by the caller
+// (Robot::start()); destroying it stops the robot.
 std::unique_ptr<Robot> makeRobot(const RobotConfig& config, const sim::SimOptions* sim);
 
 }  // namespace gnm

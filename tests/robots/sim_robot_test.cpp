@@ -197,7 +197,7 @@ TEST(SimRobot, RealTimeComesFromTheRobotFileUnlessTheRunSays) {
   EXPECT_FALSE(SimRobot(testRobot(), openWorld()).realtime());
 }
 
-TEST(RobotFactory, MakesSimRobotsAndExplainsMissingDrivers) {
+TEST(RobotFactory, MakesSimRobotsAndHardwareDrivers) {
   SimOptions o = openWorld();
   std::unique_ptr<Robot> r = makeRobot(testRobot(), &o);
   GroundTruth* truth = groundTruthOf(*r);
@@ -212,14 +212,8 @@ TEST(RobotFactory, MakesSimRobotsAndExplainsMissingDrivers) {
   RobotConfig hw = testRobot();
   hw.driver.type = "tello";
   hw.file = "tello.yaml";
-  try {
-    makeRobot(hw, nullptr);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("tello.yaml: driver.type: 'tello'"), std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("hardware issue"), std::string::npos) << e.what();
-  }
+  // A hardware driver is made (and talks to nothing until started), and it is no simulator.
+  EXPECT_EQ(groundTruthOf(*makeRobot(hw, nullptr)), nullptr);
   EXPECT_THROW(makeRobot(testRobot(), nullptr), InputError) << "a sim driver needs a world";
   // With a world, any robot file is simulated.
   EXPECT_NE(groundTruthOf(*makeRobot(hw, &o)), nullptr);
