@@ -25,5 +25,6 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx);
 void registerNavigateCommands(CLI::App& app, CommandContext& ctx);
 void registerMissionCommands(CLI::App& app, CommandContext& ctx);
 void registerRunCommands(CLI::App& app, CommandContext& ctx);
+void registerEvalCommands(CLI::App& app, CommandContext& ctx);
 
 }  // namespace gnm::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   gnm::cli::registerNavigateCommands(app, ctx);
   gnm::cli::registerMissionCommands(app, ctx);
   gnm::cli::registerRunCommands(app, ctx);
+  gnm::cli::registerEvalCommands(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -18,6 +18,7 @@
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
+#include "eval/episode.h"
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/navigator_status.h"
@@ -27,7 +28,7 @@
 #include "robots/sim/ground_truth.h"
 #include "robots/sim/sim_options.h"
 #include "robots/sim/world.h"
-#include "robots/teleop/teleop_path.h"
+#include "robots/sim/world_generator.h"
 
 namespace gnm::cli {
 namespace {
@@ -257,13 +258,15 @@ void runSelf(const std::vector<std::string>& args, const fs::path& log, const st
 
 // Metres from the goal pose (ground truth) within which the demo counts a success.
 constexpr double kDemoSuccessRadius = 1.0;
+// Routes tried until the scripted teach traversal is clean.
+constexpr int kDemoRouteAttempts = 10;
 
 std::string shippedModel() { return std::string(GNM_SOURCE_DIR) + "/examples/models/gnm_sim.yaml"; }
 
 int demo(CommandContext& ctx, const DemoArgs& a) {
-  const std::string model = a.model.empty() ? shippedModel() : a.model;
-  if (!fs::exists(model))
-    throw InputError(model +
+  const std::string model_path = a.model.empty() ? shippedModel() : a.model;
+  if (!fs::exists(model_path))
+    throw InputError(model_path +
                      ": no model there; the shipped model (examples/models/gnm_sim.yaml) "
                      "has not landed yet: train one (scripts/train.py) or give --model M.yaml");
   const fs::path out = a.out.empty() ? fs::path(defaultLogDir("demo")) : fs::path(a.out);
@@ -271,91 +274,89 @@ int demo(CommandContext& ctx, const DemoArgs& a) {
     throw InputError(out.string() + ": exists and is not empty; give a new --out DIR");
   fs::create_directories(out);
   const fs::path log = out / "demo.log";
-  const std::string world = (out / "world.ot").string(), route = (out / "route.yaml").string();
-  const std::string map = (out / "map").string(), seed = std::to_string(a.seed);
   auto say = [&](const std::string& s) {
     if (!a.json) std::fprintf(stderr, "demo: %s\n", s.c_str());
   };
-  say("world: an office, seed " + seed);
-  runSelf({"sim", "world", "generate", "--style", "office", "--seed", seed, "--size", "12x10",
-           "--out", world},
-          log, "world generation");
-  say("route: a scripted teach traversal of about " + std::to_string(int(a.length)) + " m");
-  bool routed = false;
-  for (int k = 0; k < 10 && !routed; ++k) {
-    try {
-      runSelf({"sim", "world", "route", "--world", world, "--robot", "locobot", "--length",
-               std::to_string(a.length), "--seed", std::to_string(a.seed + k), "--out", route},
-              log, "route planning");
-      routed = true;
-    } catch (const std::runtime_error&) {
+  const RobotConfig robot = RobotCatalog().load("locobot");
+  auto model = GnmModel::load(model_path);
+
+  say("world: an office, seed " + std::to_string(a.seed));
+  sim::GeneratorOptions g;
+  g.style = sim::WorldStyle::kOffice;
+  g.seed = a.seed;
+  g.width = 12;
+  g.depth = 10;
+  auto world = std::make_shared<const sim::World>(sim::generateWorld(g));
+  world->save((out / "world.ot").string());
+
+  // The teach traversal: the first route the scripted LoCoBot drives without touching anything.
+  say("route and record: the LoCoBot drives a scripted route of about " +
+      std::to_string(int(a.length)) + " m (the teach traversal)");
+  eval::RouteSpec rs;
+  rs.length = a.length;
+  rs.seed = a.seed;
+  std::optional<eval::TeachRun> teach;
+  std::string why = "no route found";
+  for (int k = 0; k < kDemoRouteAttempts && !teach; ++k) {
+    const auto path = eval::planTeachRoute(*world, robot, rs, 0, k, &why);
+    if (!path) continue;
+    const fs::path teach_dir = out / ("teach" + std::to_string(k));
+    eval::TeachRun t = eval::recordTeach(world, robot, *path, teach_dir, a.seed);
+    if (t.completed) {
+      path->save((out / "route.yaml").string());
+      teach = std::move(t);
+    } else {
+      why = "the teach traversal " + t.outcome + " with " + std::to_string(t.collisions) +
+            " collisions";
+      fs::remove_all(teach_dir);
     }
   }
-  if (!routed)
-    throw std::runtime_error("demo: no route found in the world (see " + log.string() + ")");
-  say("record: the LoCoBot drives the route (gnm map record)");
-  runSelf({"map", "record", "--robot", "locobot", "--sim", world, "--teleop", "path:" + route,
-           "--out", map, "--dt", "1"},
-          log, "recording");
-  say("prune and link with " + model);
-  runSelf({"map", "prune", map, "--model", model}, log, "pruning");
-  runSelf({"map", "link", map, "--model", model}, log, "linking");
-  // The goal image: the last frame the teach traversal saved.
-  const fs::path images = fs::path(map) / "images";
-  fs::path last;
-  for (const auto& e : fs::directory_iterator(images))
-    if (e.path().extension() == ".png" && (last.empty() || e.path() > last)) last = e.path();
-  if (last.empty()) throw std::runtime_error("demo: the recording saved no images");
-  const fs::path goal = out / "goal.png";
-  fs::copy_file(last, goal);
-  const TeleopPath path = TeleopPath::load(route);
+  if (!teach) throw std::runtime_error("demo: no usable teach route in the world: " + why);
+  say("prune and link with " + model_path);
+  const eval::MapBuild mb = eval::buildGnmMap(teach->map_dir, out / "map", *model);
+  say(std::to_string(mb.nodes_before) + " nodes recorded, " + std::to_string(mb.nodes_after) +
+      " after pruning, " + std::to_string(mb.links) + " linked edges");
+  fs::copy_file(teach->goal_image, out / "goal.png");
 
   say("navigate: from the route's start to the goal image");
-  NavigateArgs n;
-  n.map = map;
-  n.robot = "locobot";
-  n.image = goal.string();
-  n.world = world;
-  n.model = model;
-  n.seed = a.seed;
-  n.time_limit = a.time_limit;
-  n.json = a.json;
-  n.log = (out / "run").string();
-  if (path.start) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f", path.start->x(), path.start->y(),
-                  path.start->yaw());
-    n.start = buf;
-  }
-  const int rc = navigate(ctx, n);
-  runSelf({"run", "show", n.log, "--out", (out / "run.png").string()}, log, "drawing the run");
-  // Ground truth, for the printed score only: how far the robot ended from the route's end.
-  const RunLogData d = RunLog::read(n.log);
-  double miss = -1;
-  if (!d.steps.empty() && d.steps.back().true_pose && !path.waypoints.empty())
-    miss = (d.steps.back().true_pose->translation() - path.waypoints.back()).norm();
-  // Success as the evaluation counts it: the navigator stopped at the goal and the robot is
-  // truly near the goal pose.
-  const bool navigator_reached = rc == 0;
-  const bool success = navigator_reached && miss >= 0 && miss <= kDemoSuccessRadius;
+  eval::EpisodeSpec e;
+  e.id = "demo";
+  e.world = world;
+  e.world_file = fs::absolute(out / "world.ot").string();
+  e.robot = robot;
+  e.start_noise = {0.0, 0.0};
+  e.limits.time_factor = 0;
+  e.limits.min_time = a.time_limit;
+  e.success_radius = kDemoSuccessRadius;
+  e.map_dir = out / "map";
+  e.run_dir = out / "run";
+  e.seed = a.seed;
+  RunPrinter printer(ctx, a.json);
+  e.on_step = [&](const RunLogStep& s, const NavigatorStep&) { printer.step(s); };
+  e.on_event = [&](const RunLogEvent& ev) { printer.event(ev); };
+  const eval::EpisodeResult r = eval::runEpisode(e, *teach, *model);
+  printer.clear();
+  runSelf({"run", "show", e.run_dir.string(), "--out", (out / "run.png").string()}, log,
+          "drawing the run");
   if (a.json) {
     JsonWriter j;
-    j.beginObject().field("event", "demo").field("success", success);
-    j.field("navigator_reached", navigator_reached).field("final_distance_m", miss);
+    j.beginObject().field("event", "demo").field("success", r.success);
+    j.field("navigator_reached", r.reached).field("outcome", r.outcome);
+    j.field("final_distance_m", r.final_distance).field("progress", r.progress);
     j.field("success_radius_m", kDemoSuccessRadius).field("out", out.string()).endObject();
     ctx.out << j.str() << "\n";
   } else {
     ctx.out << "demo: "
-            << (success             ? "SUCCESS, the robot got to the goal"
-                : navigator_reached ? "FAILED: the navigator stopped, but not at the goal"
-                                    : "FAILED: the robot did not get to the goal");
-    if (miss >= 0)
-      ctx.out << std::fixed << std::setprecision(2) << " (ended " << miss
-              << " m from the goal pose; success within " << kDemoSuccessRadius << " m)";
+            << (r.success   ? "SUCCESS, the robot got to the goal"
+                : r.reached ? "FAILED: the navigator stopped, but not at the goal"
+                            : "FAILED: the robot did not get to the goal (" + r.outcome + ")");
+    ctx.out << std::fixed << std::setprecision(2) << " (ended " << r.final_distance
+            << " m from the goal pose; success within " << kDemoSuccessRadius << " m; progress "
+            << r.progress << ")";
     ctx.out << "\n  picture " << (out / "run.png").string() << "\n  files   " << out.string()
-            << " (world.ot, route.yaml, map/, goal.png, run/, demo.log)\n";
+            << " (world.ot, route.yaml, teach*/ the chain map, map/, goal.png, run/, demo.log)\n";
   }
-  return success ? 0 : 1;
+  return r.success ? 0 : 1;
 }
 }  // namespace
 

@@ -2,11 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/errors.h"
 
 namespace gnm {
+
+NavigatorOptions NavigatorOptions::authors() {
+  NavigatorOptions o;
+  o.localizer.window_behind = 4;
+  o.localizer.window_ahead = 4;
+  o.localizer.relocalise_above = std::numeric_limits<double>::infinity();
+  o.localizer.switch_margin = 0.0;
+  o.localizer.switch_after = 1;
+  o.close_threshold = 3.0;
+  o.goal_threshold = std::numeric_limits<double>::infinity();
+  o.advance_on_subgoal_distance = false;
+  o.subgoal_ahead = 0;
+  o.progress_slack = 0.0;
+  return o;
+}
 
 Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& model,
                      NodeEmbeddings& embeddings, const WaypointController& controller,
@@ -29,8 +45,64 @@ void Navigator::setGoal(NodeId goal) {
   map_.node(goal);  // InputError for an unknown node
   goal_ = goal;
   goal_image_.release();
-  path_.clear();
-  localizer_.setPath({});
+  setPath({});
+}
+
+void Navigator::setPath(std::vector<NodeId> path) {
+  path_ = std::move(path);
+  path_arc_.assign(path_.size(), 0.0);
+  for (std::size_t k = 1; k < path_.size(); ++k) {
+    const MapNode& a = map_.node(path_[k - 1]);
+    const MapNode& b = map_.node(path_[k]);
+    const bool same = a.traversal == b.traversal && a.odometry && b.odometry;
+    path_arc_[k] = path_arc_[k - 1] +
+                   (same ? (b.odometry->translation() - a.odometry->translation()).norm() : 0.0);
+  }
+  anchor_arc_.reset();
+  driven_ = 0;
+  localizer_.setPath(path_);
+}
+
+bool Navigator::gate(Localization& loc) {
+  if (options_.progress_slack <= 0 || !loc.node || path_.empty()) return false;
+  auto indexOf = [&](NodeId id) -> std::optional<std::size_t> {
+    const auto it = std::find(path_.begin(), path_.end(), id);
+    if (it == path_.end()) return std::nullopt;
+    return static_cast<std::size_t>(it - path_.begin());
+  };
+  const auto i = indexOf(*loc.node);
+  if (!i) return false;  // off the path: the caller replans from there
+  const double arc = path_arc_[*i];
+  if (!anchor_arc_ || arc <= *anchor_arc_) {
+    // The first estimate on this path, or one behind the anchor: the robot is there.
+    anchor_arc_ = arc;
+    driven_ = 0;
+    return false;
+  }
+  const double allowed = *anchor_arc_ + driven_ + options_.progress_slack;
+  if (arc <= allowed) return false;
+  // Too far ahead for what the wheels say: the best scored node on the path within reach.
+  std::optional<NodeId> best;
+  double best_d = 0;
+  for (const auto& [id, d] : loc.scores) {
+    const auto k = indexOf(id);
+    if (!k || path_arc_[*k] > allowed) continue;
+    if (!best || d < best_d) {
+      best = id;
+      best_d = d;
+    }
+  }
+  if (!best) {
+    // Nothing scored within reach: the farthest node that is.
+    std::size_t k = *i;
+    while (k > 0 && path_arc_[k] > allowed) --k;
+    best = path_[k];
+    best_d = loc.distance;
+  }
+  localizer_.setEstimate(*best);
+  loc.node = best;
+  loc.distance = best_d;
+  return true;
 }
 
 GoalMatch Navigator::setGoalImage(const cv::Mat& image) {
@@ -45,8 +117,8 @@ GoalMatch Navigator::setGoalImage(const cv::Mat& image) {
 void Navigator::reset() {
   buffer_.clear();
   localizer_.reset();
-  path_.clear();
-  localizer_.setPath({});
+  setPath({});
+  last_odometry_.reset();
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -67,6 +139,9 @@ std::vector<NormalisedWaypoint> Navigator::toWaypoints(const GnmPrediction& p) c
 NavigatorStep Navigator::step(const Frame& frame) {
   if (goal_ < 0) throw std::logic_error("Navigator::step before a goal was set");
   NavigatorStep s;
+  if (last_odometry_)
+    driven_ += (frame.odometry.translation() - last_odometry_->translation()).norm();
+  last_odometry_ = frame.odometry;
   buffer_.push(frame);
   const auto context = buffer_.context();
   if (!context) return s;
@@ -76,6 +151,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   for (const Frame& f : *context) images.push_back(f.image);
 
   s.localization = localizer_.update(images);
+  s.gated = gate(s.localization);
   const Localization& loc = s.localization;
   if (!std::isfinite(loc.distance) && loc.node)
     throw ModelError("the model returned a non-finite distance while localising");
@@ -90,8 +166,8 @@ NavigatorStep Navigator::step(const Frame& frame) {
       s.no_path = true;
       return s;
     }
-    path_ = planned->nodes;
-    localizer_.setPath(path_);
+    setPath(planned->nodes);
+    gate(s.localization);  // anchors the gate at the estimate
     s.replanned = true;
   }
   std::size_t i = std::find(path_.begin(), path_.end(), here) - path_.begin();
@@ -114,11 +190,15 @@ NavigatorStep Navigator::step(const Frame& frame) {
       return s;
     }
   } else {
-    std::size_t target = i;
-    if (loc.distance < options_.close_threshold && target + 1 < path_.size()) ++target;
+    std::size_t target =
+        std::min(i + static_cast<std::size_t>(std::max(0, options_.subgoal_ahead)), path_.size() - 1);
+    if (options_.subgoal_ahead == 0 && loc.distance < options_.close_threshold &&
+        target + 1 < path_.size())
+      ++target;
     p = model_.predict(images, images_.get(map_.node(path_[target])));
     checkPrediction(p);
-    if (p.distance < options_.close_threshold && target + 1 < path_.size()) {
+    if (options_.advance_on_subgoal_distance && p.distance < options_.close_threshold &&
+        target + 1 < path_.size()) {
       ++target;
       p = model_.predict(images, images_.get(map_.node(path_[target])));
       checkPrediction(p);

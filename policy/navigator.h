@@ -26,6 +26,26 @@ struct NavigatorOptions {
   // Reached: localised at the goal node (or, for an image goal, predicted to be this near the
   // goal image) with the predicted distance under this many steps.
   double goal_threshold = 3.0;
+  // Pass the chosen subgoal too when the model says it is already under close_threshold (one
+  // step further along the path than the authors go).
+  bool advance_on_subgoal_distance = true;
+  // Steer toward the node this many places after the estimate on the path: the estimate is
+  // where the robot is, the next node where it goes. 0 is the authors' rule (the estimate until
+  // it is predicted under close_threshold, then the next).
+  int subgoal_ahead = 1;
+  // Temporal consistency from odometry (never ground truth): along the path, the estimate may
+  // run ahead of where it last was by at most the odometry distance driven since plus this many
+  // metres (path lengths from the nodes' recorded odometry, linked edges counting 0). The model
+  // alone lets the estimate jump several nodes ahead, and a subgoal far ahead cuts corners into
+  // door frames. 0 turns it off (the authors' recipe has nothing like it).
+  double progress_slack = 0.5;
+
+  // The authors' deployment recipe (drive-any-robot navigate.py) as options, the baseline:
+  // score the nodes from 4 behind to 4 ahead of the last estimate, the smallest predicted
+  // distance wins at once (no hysteresis, no relocalisation: the caller sets the start node),
+  // steer toward the estimate, or the next node once it is under close_threshold 3, and reached
+  // as soon as the estimate is the goal node (goal_threshold infinite).
+  static NavigatorOptions authors();
 };
 
 // What one navigation step decided. The navigator computes; its caller (runNavigation) sends.
@@ -40,6 +60,7 @@ struct NavigatorStep {
   bool lost = false;          // the localiser found no node under its relocalise threshold
   bool no_path = false;       // the estimate cannot reach the goal in the map
   bool replanned = false;     // a new path was planned this step
+  bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
   std::size_t remaining = 0;  // nodes left on the path after the estimate
 };
 
@@ -69,6 +90,8 @@ class Navigator {
 
   // Forgets the context and the estimate (after the robot was moved, or before a new goal).
   void reset();
+  // Where the robot starts, when known (the authors' recipe starts at the map's first node).
+  void setStartNode(NodeId node) { localizer_.setEstimate(node); }
   NavigatorStep step(const Frame& frame);
 
   Localizer& localizer() { return localizer_; }
@@ -77,6 +100,8 @@ class Navigator {
  private:
   static void checkPrediction(const GnmPrediction& p);
   std::vector<NormalisedWaypoint> toWaypoints(const GnmPrediction& p) const;
+  void setPath(std::vector<NodeId> path);
+  bool gate(Localization& loc);
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -90,6 +115,11 @@ class Navigator {
   NodeId goal_ = -1;
   cv::Mat goal_image_;
   std::vector<NodeId> path_;
+  std::vector<double> path_arc_;  // metres along path_ to each node (recorded odometry)
+  // The progress gate: the path position it was anchored at, and odometry metres since.
+  std::optional<double> anchor_arc_;
+  double driven_ = 0;
+  std::optional<Pose2> last_odometry_;
 };
 
 }  // namespace gnm

@@ -33,12 +33,26 @@ NavigatorSetup::NavigatorSetup(const std::string& map_dir, const std::string& mo
     : store_(MapStore::open(map_dir, MapStore::Access::kRead)), map_(store_.load()) {
   if (map_.nodeCount() == 0) throw InputError(map_dir + ": the map has no nodes");
   if (model_path.empty()) throw InputError("--model: give a model bundle (NAME.yaml)");
+  owned_gnm_ = GnmModel::load(model_path);
+  gnm_ = owned_gnm_.get();
+  build(robot, options);
+}
+
+NavigatorSetup::NavigatorSetup(const std::string& map_dir, GnmModel& model,
+                               const RobotConfig& robot, NavigatorOptions options)
+    : store_(MapStore::open(map_dir, MapStore::Access::kRead)), map_(store_.load()), gnm_(&model) {
+  if (map_.nodeCount() == 0) throw InputError(map_dir + ": the map has no nodes");
+  build(robot, options);
+}
+
+void NavigatorSetup::build(const RobotConfig& robot, const NavigatorOptions& options) {
   controller_ = makeWaypointController(robot);
   images_ = std::make_unique<NodeImages>(store_.dir());
-  gnm_ = GnmModel::load(model_path);
   model_ = std::make_unique<GnmNavigatorModel>(*gnm_);
   embeddings_ = std::make_unique<NodeEmbeddings>(*model_, map_, *images_);
   embeddings_->preload(store_.loadEmbeddings(gnm_->name()));
+  // Missing ones now, so that relocalising never computes a whole map's inside a step.
+  embeddings_->computeAll();
   navigator_ = std::make_unique<Navigator>(map_, *images_, *model_, *embeddings_, *controller_,
                                            robot, options);
 }

@@ -37,6 +37,10 @@ class NavigatorSetup {
  public:
   NavigatorSetup(const std::string& map_dir, const std::string& model_path,
                  const RobotConfig& robot, NavigatorOptions options = {});
+  // The same over a model already loaded (an evaluation runs many maps with one model); `model`
+  // must outlive this.
+  NavigatorSetup(const std::string& map_dir, GnmModel& model, const RobotConfig& robot,
+                 NavigatorOptions options = {});
 
   // Checks that the goal exists (node, name) or can be read (image) without changing anything;
   // InputError naming what was asked for.
@@ -47,6 +51,7 @@ class NavigatorSetup {
   MapStore& store() { return store_; }
   const TopoMap& map() const { return map_; }
   GnmModel& gnm() { return *gnm_; }
+  NodeEmbeddings& embeddings() { return *embeddings_; }
   Navigator& navigator() { return *navigator_; }
   const WaypointController& controller() const { return *controller_; }
 
@@ -54,7 +59,10 @@ class NavigatorSetup {
   MapStore store_;
   TopoMap map_;
   std::unique_ptr<NodeImages> images_;
-  std::unique_ptr<GnmModel> gnm_;
+  void build(const RobotConfig& robot, const NavigatorOptions& options);
+
+  std::unique_ptr<GnmModel> owned_gnm_;
+  GnmModel* gnm_ = nullptr;
   std::unique_ptr<GnmNavigatorModel> model_;
   std::unique_ptr<NodeEmbeddings> embeddings_;
   std::unique_ptr<WaypointController> controller_;

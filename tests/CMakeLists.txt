@@ -20,7 +20,7 @@ function(gnm_test_folder FOLDER LABEL)
   endif()
   set(target gnm_${FOLDER}_tests)
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE gnm_policy gnm_mapping gnm_robots gnm_core
+  target_link_libraries(${target} PRIVATE gnm_eval gnm_policy gnm_mapping gnm_robots gnm_core
                                           gnm_test_support GTest::gtest GTest::gmock GTest::gtest_main)
   if(LABEL STREQUAL "e2e")
     add_dependencies(${target} gnm)
@@ -35,7 +35,7 @@ add_test(NAME gnm_model_fixtures
 set_tests_properties(gnm_model_fixtures PROPERTIES FIXTURES_SETUP gnm_model LABELS unit TIMEOUT 600)
 target_compile_definitions(gnm_test_support INTERFACE GNM_MODEL_FIXTURES="${GNM_MODEL_FIXTURES}")
 
-foreach(room core robots mapping)
+foreach(room core robots mapping eval)
   gnm_test_folder(${room} unit)
 endforeach()
 gnm_test_folder(policy unit gnm_model)

@@ -1,0 +1,98 @@
+// gnm eval SUITE.yaml: closed-loop scores over worlds x robots x routes x degradations x methods,
+// printed as the paper's table and written as JSON with a run log per episode.
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+
+#include "cli/command_context.h"
+#include "core/errors.h"
+#include "eval/evaluation.h"
+#include "eval/suite.h"
+
+namespace gnm::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct EvalArgs {
+  std::string suite, out, filters;
+  bool json = false;
+};
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, ','))
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+std::string defaultOut() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  return std::string("gnm-runs/eval-") + stamp;
+}
+
+int runEval(CommandContext& ctx, const EvalArgs& a) {
+  const eval::Suite suite = eval::Suite::load(a.suite);  // everything checked before anything runs
+  eval::EvalOptions o;
+  o.out = a.out.empty() ? defaultOut() : a.out;
+  o.filters = splitCommas(a.filters);
+  if (fs::exists(o.out) && !fs::is_directory(o.out))
+    throw InputError("--out " + o.out.string() + ": exists and is not a folder");
+  const bool tty = isatty(STDERR_FILENO);
+  o.on_start = [&](const std::string& id, std::size_t done, std::size_t total) {
+    if (tty) std::fprintf(stderr, "\r\x1b[Keval [%zu/%zu] %s ...", done + 1, total, id.c_str());
+  };
+  o.on_episode = [&](const eval::EpisodeRecord& e, std::size_t done, std::size_t total) {
+    char line[256];
+    if (e.ran)
+      std::snprintf(line, sizeof line, "[%zu/%zu] %s: %s, %s, %.2f m from the goal, progress %.2f",
+                    done, total, e.id.c_str(), e.result.success ? "success" : "failure",
+                    e.result.outcome.c_str(), e.result.final_distance, e.result.progress);
+    else
+      std::snprintf(line, sizeof line, "[%zu/%zu] %s: skipped (%s)", done, total, e.id.c_str(),
+                    e.skipped.c_str());
+    std::fprintf(stderr, "%s%s\n", tty ? "\r\x1b[K" : "", line);
+  };
+  const eval::EvalReport report = eval::runSuite(suite, o);
+  if (report.episodes.empty())
+    throw InputError("--episodes-filter '" + a.filters + "': no episode of " + a.suite +
+                     " matches");
+  if (a.json) {
+    ctx.out << report.json() << "\n";
+  } else {
+    ctx.out << report.table();
+    char tail[160];
+    std::snprintf(tail, sizeof tail, "%zu episodes in %.0f s; results %s\n",
+                  report.episodes.size(), report.wall_seconds,
+                  (o.out / "results.json").string().c_str());
+    ctx.out << tail;
+  }
+  return 0;
+}
+}  // namespace
+
+void registerEvalCommands(CLI::App& app, CommandContext& ctx) {
+  auto a = std::make_shared<EvalArgs>();
+  auto* cmd = app.add_subcommand(
+      "eval",
+      "Closed-loop evaluation: for each world, robot, route, degradation and method of a suite "
+      "(gnm-eval/1, see examples/eval/), record the teach traversal, build the map, navigate to "
+      "the goal image and score it; prints the paper's table (exit 0 when it ran, 2 on bad input)");
+  cmd->add_option("suite", a->suite, "The suite file (YAML)")->required();
+  cmd->add_option("--out", a->out, "Folder for results.json and the run logs (default gnm-runs/eval-TIME)");
+  cmd->add_option("--episodes-filter", a->filters,
+                  "Only episodes whose id (world/robot/rK/degradation/method) matches one of these "
+                  "comma-separated patterns (fnmatch; no '*' means a substring)");
+  cmd->add_flag("--json", a->json, "Print the results as JSON instead of the table");
+  cmd->callback([&ctx, a] { ctx.run = [&ctx, a] { return runEval(ctx, *a); }; });
+}
+
+}  // namespace gnm::cli
