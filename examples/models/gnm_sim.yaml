@@ -15,14 +15,14 @@ architecture: gnm
 onnx:
   obs_encoder:
     file: gnm_sim.obs.onnx
-    sha256: 9020a47b933ea64ee1058eb81f54e384d8a47dc49a01f3ed449e202173c8180e
+    sha256: 83c683e4128f024857a45177e659581d6cbf0bc6074ca8a1ff62bb74a8c31ca5
     inputs:
       obs_img: [-1, 18, 64, 85]
     outputs:
       obs_encoding: [-1, 512]
   goal_predictor:
     file: gnm_sim.goal.onnx
-    sha256: 905501dd83303965b7e7f5a544dfeada6a46c9970d9dc02f7ae27db6540dddf9
+    sha256: 66f956d0e086ebe10c732d4f5308b46dd00937d53cc617c7b39e292c75995e80
     inputs:
       goal_img: [-1, 21, 64, 85]
       obs_encoding_in: [-1, 512]
@@ -53,68 +53,82 @@ goal_encoding_size: 512
 goal_hidden_size: 512
 training:
   source_checkpoint: gnm.pth
-  source_sha256: 26b85f827705a1bce470176563c80c488b94a26670d11537f6209bfa314d896f
+  source_sha256: 9275baf082b49a2250349136e1415c22e91f10fea85d321bc4f8d71dce5aa27b
   source_format: gnm-project
   source_class: gnm_model.GNM
-  epoch: 5
-  train_loss: 0.19964
-  train_dist_loss: 23.71164
-  train_action_loss: 0.16217
-  step: 3410
-  steps_per_epoch: 660
-  elapsed_s: 3300.1
-  elapsed_min: 55.0
+  epoch: 2
+  train_loss: 0.25091
+  train_dist_loss: 18.70683
+  train_action_loss: 0.31475
+  step: 3777
+  steps_per_epoch: 1792
+  elapsed_s: 3000.4
+  elapsed_min: 50.01
   lr: 1.0e-05
   batch: 64
-  seed: 1
+  seed: 2
   threads: 2
   alpha: 0.5
   augment: true
-  flip: false
+  flip: true
   turn_weight: 2.0
   negative_prob: 0.05
   dataset_balance: proportional
   lr_decay: cosine
   base_lr: 0.0005
   channels_last: true
-  command: /work/main/scripts/train.py --data /work/data/sim5 --out-dir /work/data/run_main --time-budget-min
-    55 --lr-decay cosine --augment --turn-weight 2 --threads 2 --seed 1
-  git_commit: b52ca26
+  command: scripts/train.py --data /work/data/sim5 --data /work/data/sim6 --out-dir /work/data/run_v2
+    --time-budget-min 50 --lr-decay cosine --augment --flip --turn-weight 2 --threads 2 --seed 2 --init-from
+    examples/models/gnm_sim.pth
+  git_commit: 549f3cb
   torch_version: 1.13.0a0
+  init_from: /work/main/examples/models/gnm_sim.pth
+  init_format: gnm-project
   last_eval:
     test:
       observations: 200
-      pairwise_acc: 0.9723
-      pairwise_acc_far: 0.9561
-      pairwise_acc_negative: 0.9884
+      pairwise_acc: 0.9615
+      pairwise_acc_far: 0.9364
+      pairwise_acc_negative: 0.9866
       pairs_far: 17600
       pairs_negative: 4400
-      spearman_per_obs: 0.904
-      spearman_pooled: 0.8078
-      dist_mae: 2.7052
+      spearman_per_obs: 0.8668
+      spearman_pooled: 0.7757
+      dist_mae: 2.7586
       waypoint_pairs: 1800
-      waypoint_cos_sim: 0.9971
-      endpoint_error: 0.9241
-      mean_waypoint_error: 0.5456
-      heading_error_deg: 3.4424
-      straight_endpoint_error: 0.8068
-      straight_cos_sim: 0.9972
-      turn_fraction: 0.055
-      endpoint_error_turns: 2.3019
-      straight_endpoint_error_turns: 2.213
-      waypoint_cos_sim_turns: 0.9514
-      endpoint_gain_vs_straight: -0.1454
-      step: 3410
-  datasets: [turtlebot2, vizbot, rc_car, jackal, spot]
-  data_mixture: 5 simulated robots (turtlebot2, vizbot, rc_car, jackal, spot), 20 train worlds of 5 styles,
-    240 trajectories, 44659 frames
-  metric_waypoint_spacing: 0.100969
+      waypoint_cos_sim: 0.9742
+      endpoint_error: 1.2884
+      mean_waypoint_error: 0.7493
+      heading_error_deg: 10.4744
+      straight_endpoint_error: 1.6097
+      straight_cos_sim: 0.9744
+      turn_fraction: 0.18
+      endpoint_error_turns: 2.2716
+      straight_endpoint_error_turns: 2.6659
+      waypoint_cos_sim_turns: 0.861
+      endpoint_gain_vs_straight: 0.1996
+      step: 3777
+  datasets: [turtlebot2, vizbot, rc_car, jackal, spot, turtlebot2_wander, vizbot_wander, rc_car_wander,
+    jackal_wander, spot_wander]
+  data_mixture: '10 dataset(s), 570 trajectories, 120447 frames (train split): turtlebot2 (59 trajectories,
+    11987 frames, 0.0919974 m/sample); vizbot (60 trajectories, 24307 frames, 0.0579345 m/sample); rc_car
+    (42 trajectories, 3092 frames, 0.208971 m/sample); jackal (38 trajectories, 2183 frames, 0.302435
+    m/sample); spot (41 trajectories, 3090 frames, 0.223898 m/sample); turtlebot2_wander (72 trajectories,
+    21889 frames, 0.0699107 m/sample); vizbot_wander (72 trajectories, 37060 frames, 0.0436653 m/sample);
+    rc_car_wander (63 trajectories, 6236 frames, 0.173115 m/sample); jackal_wander (55 trajectories, 3703
+    frames, 0.251289 m/sample); spot_wander (68 trajectories, 6900 frames, 0.179892 m/sample)'
+  metric_waypoint_spacing: 0.0905712
   metric_waypoint_spacing_per_dataset:
     turtlebot2: 0.09199743474862675
     vizbot: 0.05793450483981076
     rc_car: 0.20897073874396505
     jackal: 0.30243479863192246
     spot: 0.2238984190330407
+    turtlebot2_wander: 0.0699107204593289
+    vizbot_wander: 0.04366530788055317
+    rc_car_wander: 0.17311511565486692
+    jackal_wander: 0.25128936896100906
+    spot_wander: 0.17989210716603987
   dataset_settings:
     turtlebot2:
       metric_waypoint_spacing: 0.09199743474862675
@@ -206,18 +220,108 @@ training:
         train: 41
         test: 10
       frames: 3784
+    turtlebot2_wander:
+      metric_waypoint_spacing: 0.0699107204593289
+      frame_rate: 4.0
+      waypoint_spacing: 1
+      end_slack: 0
+      robot: /work/main/examples/robots/turtlebot2.yaml
+      drive: differential
+      max_v: 0.5
+      camera:
+        model: fisheye
+        fov_deg: 180
+        mount_height: 0.3
+        width: 160
+        height: 120
+      trajectories:
+        train: 72
+        test: 18
+      frames: 26987
+    vizbot_wander:
+      metric_waypoint_spacing: 0.04366530788055317
+      frame_rate: 4.0
+      waypoint_spacing: 1
+      end_slack: 0
+      robot: /work/main/examples/robots/vizbot.yaml
+      drive: differential
+      max_v: 0.3
+      camera:
+        model: fisheye
+        fov_deg: 160
+        mount_height: 0.25
+        width: 160
+        height: 120
+      trajectories:
+        train: 72
+        test: 18
+      frames: 45610
+    rc_car_wander:
+      metric_waypoint_spacing: 0.17311511565486692
+      frame_rate: 4.0
+      waypoint_spacing: 1
+      end_slack: 0
+      robot: /work/main/examples/robots/rc_car.yaml
+      drive: ackermann
+      max_v: 1.2
+      camera:
+        model: pinhole
+        fov_deg: 90
+        mount_height: 0.2
+        width: 160
+        height: 120
+      trajectories:
+        train: 63
+        test: 17
+      frames: 7717
+    jackal_wander:
+      metric_waypoint_spacing: 0.25128936896100906
+      frame_rate: 4.0
+      waypoint_spacing: 1
+      end_slack: 0
+      robot: /work/main/examples/robots/jackal.yaml
+      drive: differential
+      max_v: 2
+      camera:
+        model: fisheye
+        fov_deg: 150
+        mount_height: 0.35
+        width: 160
+        height: 120
+      trajectories:
+        train: 55
+        test: 12
+      frames: 4931
+    spot_wander:
+      metric_waypoint_spacing: 0.17989210716603987
+      frame_rate: 4.0
+      waypoint_spacing: 1
+      end_slack: 0
+      robot: /work/main/examples/robots/spot.yaml
+      drive: holonomic
+      max_v: 1.5
+      camera:
+        model: pinhole
+        fov_deg: 90
+        mount_height: 0.7
+        width: 160
+        height: 120
+      trajectories:
+        train: 68
+        test: 18
+      frames: 9023
   frame_rate: [4.0]
   waypoints_normalised: true
   train_split: train
   test_split: test
-  train_trajectories: 240
-  train_frames: 44659
-  data_config: [/work/data/sim5]
+  train_trajectories: 570
+  train_frames: 120447
+  data_config: [/work/data/sim5, /work/data/sim6]
 export:
   max_abs_error:
-    obs_encoding: 3.58e-06
-    dist: 1.0e-05
-    waypoints: 3.81e-06
+    obs_encoding: 4.77e-06
+    dist: 6.68e-06
+    waypoints: 2.86e-06
     batched_vs_single: 0.0
   tolerance: 0.0001
   batch_sizes_checked: [1, 20]
@@ -225,4 +329,4 @@ export:
   torch_version: 1.13.0a0
   opset: 10
   exporter: scripts/export_gnm.py
-  created: '2026-12-12T21:38:15Z'
+  created: '2026-12-12T23:38:24Z'
