@@ -4,7 +4,8 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE gnm_policy gnm_mapping gnm_robots gnm_core
+  target_link_libraries(${name} PRIVATE gnm_eval gnm_policy gnm_mapping gnm_robots gnm_core
                                         benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE GNM_BENCH_TMP="${CMAKE_BINARY_DIR}/bench-tmp")
+  target_compile_definitions(${name} PRIVATE GNM_BENCH_TMP="${CMAKE_BINARY_DIR}/bench-tmp"
+                                                GNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
