@@ -18,7 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 
 bool allDigits(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
 int backendFor(CameraSourceSettings::Kind kind) {
@@ -141,10 +142,9 @@ void CameraSource::grabLoop() {
   const int backend = backendFor(settings_.kind);
   // Opening a stream blocks until the stream answers: the open timeout bounds it where the
   // backend supports it (FFmpeg does).
-  const std::vector<int> params = {cv::CAP_PROP_OPEN_TIMEOUT_MSEC,
-                                   static_cast<int>(settings_.open_timeout * 1000),
-                                   cv::CAP_PROP_READ_TIMEOUT_MSEC,
-                                   static_cast<int>(kReadFailureLimit * 1000)};
+  const std::vector<int> params = {
+      cv::CAP_PROP_OPEN_TIMEOUT_MSEC, static_cast<int>(settings_.open_timeout * 1000),
+      cv::CAP_PROP_READ_TIMEOUT_MSEC, static_cast<int>(kReadFailureLimit * 1000)};
   const bool opened = settings_.device_index >= 0
                           ? capture.open(settings_.device_index, backend, params)
                           : capture.open(settings_.source, backend, params);
@@ -154,8 +154,8 @@ void CameraSource::grabLoop() {
   }
   double period = 0.0;  // replay pacing for files; devices and streams pace themselves
   if (settings_.kind == CameraSourceSettings::Kind::kFile) {
-    const double fps = settings_.replay_rate > 0 ? settings_.replay_rate
-                                                 : capture.get(cv::CAP_PROP_FPS);
+    const double fps =
+        settings_.replay_rate > 0 ? settings_.replay_rate : capture.get(cv::CAP_PROP_FPS);
     period = fps > 0 ? 1.0 / fps : 0.0;
   }
   double next = clock.now();

@@ -48,6 +48,7 @@ void HardwareRobot::shutdown() {
   running_ = false;
   control_wake_.notify_all();
   if (control_.joinable()) control_.join();
+  std::lock_guard lock(send_mutex_);
   watchdog_.stop();
   sendStop();
 }
@@ -60,15 +61,18 @@ void HardwareRobot::controlLoop() {
     next += period;
     {
       std::unique_lock lock(control_mutex_);
-      control_wake_.wait_for(lock, std::chrono::duration<double>(std::max(0.0, next - clock_.now())),
+      control_wake_.wait_for(lock,
+                             std::chrono::duration<double>(std::max(0.0, next - clock_.now())),
                              [this] { return !running_; });
     }
     if (!running_) break;
     if (faulted_) continue;
     const double now = clock_.now();
     bool expired = false;
-    const VelocityCommand held = watchdog_.held(now, &expired);
     try {
+      // Reading the held command and sending it is one step, so a stop() cannot fall between.
+      std::lock_guard lock(send_mutex_);
+      const VelocityCommand held = watchdog_.held(now, &expired);
       if (expired) sendStop();
       onControlTick(held, now);
     } catch (const std::exception& e) {
@@ -76,8 +80,8 @@ void HardwareRobot::controlLoop() {
       continue;
     }
     if (expired)
-      addEvent(RobotEvent::Kind::kInfo, "watchdog: no command for " +
-                                            secondsText(watchdog_.timeout()) + " s, base stopped");
+      addEvent(RobotEvent::Kind::kInfo,
+               "watchdog: no command for " + secondsText(watchdog_.timeout()) + " s, base stopped");
   }
 }
 
@@ -112,8 +116,9 @@ std::optional<Frame> HardwareRobot::nextFrame(double timeout_s) {
 void HardwareRobot::command(const VelocityCommand& cmd) {
   if (faulted_) return;
   const VelocityCommand c = clampCommand(cmd, config_);
-  watchdog_.command(c, clock_.now());
   try {
+    std::lock_guard lock(send_mutex_);
+    watchdog_.command(c, clock_.now());
     sendVelocity(c);
   } catch (const std::exception& e) {
     fault(e.what());
@@ -121,6 +126,7 @@ void HardwareRobot::command(const VelocityCommand& cmd) {
 }
 
 void HardwareRobot::stop() {
+  std::lock_guard lock(send_mutex_);
   watchdog_.stop();
   sendStop();
 }
@@ -160,8 +166,11 @@ void HardwareRobot::fault(const std::string& reason) {
     events_.push_back({RobotEvent::Kind::kFault, clock_.now(), *fault_reason_});
   }
   faulted_ = true;
-  watchdog_.stop();
-  sendStop();
+  {
+    std::lock_guard lock(send_mutex_);
+    watchdog_.stop();
+    sendStop();
+  }
   onFault(*faultReason());
   frames().close(*faultReason());
 }

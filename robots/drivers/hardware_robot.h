@@ -39,8 +39,8 @@ class HardwareRobot : public Robot {
   std::optional<std::string> faultReason() const;
 
  protected:
-  // Sends a velocity to the hardware (already clamped). The robot loop, the watchdog thread and
-  // a driver's reader thread (on a fault) may call these at once: a subclass guards its channel.
+  // Sends a velocity to the hardware (already clamped). Calls are serialised (the robot loop,
+  // the watchdog thread and a driver's reader thread on a fault never send at once).
   virtual void sendVelocity(const VelocityCommand& cmd) = 0;
   // Zero velocity on the hardware now; must not throw.
   virtual void sendStop() = 0;
@@ -71,6 +71,8 @@ class HardwareRobot : public Robot {
   void controlLoop();
 
   CommandWatchdog watchdog_;
+  // Orders the sends: a fault raised inside a send re-enters, hence recursive.
+  std::recursive_mutex send_mutex_;
   mutable std::mutex state_mutex_;
   std::vector<RobotEvent> events_;
   Pose2 odometry_;

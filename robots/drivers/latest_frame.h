@@ -3,10 +3,9 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
-
-#include <opencv2/core.hpp>
 
 namespace gnm {
 

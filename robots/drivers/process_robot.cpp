@@ -131,8 +131,7 @@ void ProcessRobot::handleLine(const std::string& line, std::size_t number) {
   } else if (word == "odom") {
     double t, x, y, yaw;
     std::string extra;
-    if (!(in >> t >> x >> y >> yaw) || (in >> extra))
-      return bad("is not `odom <t> <x> <y> <yaw>`");
+    if (!(in >> t >> x >> y >> yaw) || (in >> extra)) return bad("is not `odom <t> <x> <y> <yaw>`");
     setOdometry(Pose2(x, y, yaw));
   } else if (word == "frame") {
     const std::string path = resolvePath(restOf(in));

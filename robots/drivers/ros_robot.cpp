@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kPollSeconds = 0.05;
 constexpr double kRepublishFraction = 0.9;  // republish a little before each frame period ends
-constexpr int kQueueSize = 1;  // only the newest image or pose matters
+constexpr int kQueueSize = 1;               // only the newest image or pose matters
 
 // roscpp allows one initialisation per process, with one master.
 std::mutex g_init_mutex;
@@ -126,8 +126,8 @@ void RosRobot::start() {
       throw RobotFault(*faultReason());
     }
   } else if (!topic_frames_.waitNewer(0, deadline)) {
-    fault("no image on " + image_topic_ + " within " + std::to_string(startup_timeout_).substr(0, 4) +
-          " s");
+    fault("no image on " + image_topic_ + " within " +
+          std::to_string(startup_timeout_).substr(0, 4) + " s");
     throw RobotFault(*faultReason());
   }
   running_ = true;

@@ -44,8 +44,8 @@ TelloRobot::TelloRobot(RobotConfig config) : HardwareRobot(std::move(config)) {
   rc_max_ = s.integerOr("rc_max", rc_max_, NumberRange::closed(1, 100));
   min_battery_ = s.integerOr("min_battery", min_battery_, NumberRange::closed(0, 100));
   if (!UdpSocket::isIpv4(address_))
-    s.fail("address", "the Tello's IPv4 address (192.168.10.1 on its own Wi-Fi), got '" +
-                          address_ + "'");
+    s.fail("address",
+           "the Tello's IPv4 address (192.168.10.1 on its own Wi-Fi), got '" + address_ + "'");
   if (s.has("camera")) {
     camera_settings_ = CameraSourceSettings::fromDriver(s, config_.file);
   } else {
@@ -135,9 +135,8 @@ void TelloRobot::start() {
     while (battery() < 0 && clock_.now() < deadline && !faulted())
       clock_.sleepUntil(clock_.now() + kStatePollSeconds);
     if (battery() < 0)
-      throw RobotFault("no state string from the Tello on UDP port " +
-                       std::to_string(state_port_) + " within " + secondsText(response_timeout_) +
-                       " s");
+      throw RobotFault("no state string from the Tello on UDP port " + std::to_string(state_port_) +
+                       " within " + secondsText(response_timeout_) + " s");
     if (battery() < min_battery_)
       throw RobotFault("battery at " + std::to_string(battery()) + "%, under min_battery " +
                        std::to_string(min_battery_) + "%: not taking off");

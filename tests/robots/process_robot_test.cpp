@@ -1,0 +1,237 @@
+#include "robots/drivers/process_robot.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/errors.h"
+#include "tests/robots/driver_test_support.h"
+#include "tests/support/run_gnm.h"
+
+namespace gnm {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Bridge {
+  std::filesystem::path dir;
+  std::string log;
+};
+
+Bridge makeBridgeDir(const std::string& name) {
+  Bridge b{test::tempDir(name), ""};
+  b.log = (b.dir / "bridge.log").string();
+  std::filesystem::create_directories(b.dir / "frames");
+  return b;
+}
+
+std::string processDriver(const Bridge& b, const std::string& extra_args,
+                          const std::string& more = "") {
+  return "  type: process\n"
+         "  watchdog_timeout: 0.2\n"
+         "  startup_timeout: 3\n"
+         "  command: " GNM_PYTHON
+         "\n"
+         "  args: [" +
+         test::sourcePath("tests/robots/bridges/test_bridge.py") + ", --log, " + b.log +
+         extra_args + "]\n" + more;
+}
+
+std::string withFrames(const Bridge& b) { return ", --frames, " + (b.dir / "frames").string(); }
+
+TEST(ProcessRobot, FramesOdometryAndCommandsFlowThroughTheProtocol) {
+  const Bridge b = makeBridgeDir("process_flow");
+  {
+    ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b))));
+    robot.start();
+    const auto first = robot.nextFrame(2.0);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->image.cols, 32);  // the bridge's 64x48 made the config's 32x24 once
+    EXPECT_EQ(first->image.rows, 24);
+    EXPECT_EQ(first->image.type(), CV_8UC3);
+    // The bridge's left half is red (BGR 0,0,r): read as an image, not as bytes.
+    const cv::Vec3b left = first->image.at<cv::Vec3b>(12, 4);
+    EXPECT_EQ(left[0], 0);
+    EXPECT_GT(left[2], 90);
+    robot.command({0.25, 0.0, 0.5});
+    for (int i = 0; i < 5; ++i) {
+      robot.command({0.25, 0.0, 0.5});
+      ASSERT_TRUE(robot.nextFrame(1.0));
+    }
+    EXPECT_GT(robot.odometry().x(), 0.01);
+    EXPECT_GT(robot.odometry().yaw(), 0.01);
+    // Frames come at the config's 10 Hz, not the bridge's 20.
+    const auto a = robot.nextFrame(1.0);
+    const auto c = robot.nextFrame(1.0);
+    ASSERT_TRUE(a && c);
+    EXPECT_NEAR(c->stamp - a->stamp, 0.1, 0.05);
+    EXPECT_EQ(c->sequence, a->sequence + 1);
+    // Commands are clamped to max_v / max_w before they go out.
+    robot.command({2.0, 0.0, -5.0});
+  }
+  const std::string log = test::readText(b.log);
+  EXPECT_THAT(log, HasSubstr("hello 1 bench 10"));
+  EXPECT_THAT(log, HasSubstr("cmd 0.2500 0.0000 0.5000\n"));
+  EXPECT_THAT(log, HasSubstr("cmd 0.5000 0.0000 -1.0000\n"));
+  // On exit the robot is stopped, then the bridge is told to quit.
+  EXPECT_THAT(log, HasSubstr("stop\nquit\n"));
+  EXPECT_THAT(log, HasSubstr("exit"));
+}
+
+TEST(ProcessRobot, WatchdogStopsTheBaseWhenCommandsStop) {
+  const Bridge b = makeBridgeDir("process_watchdog");
+  ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b))));
+  robot.start();
+  robot.command({0.3, 0.0, 0.0});
+  ASSERT_TRUE(test::eventually([&] {
+    for (const auto& e : robot.pollEvents())
+      if (e.message.find("watchdog") != std::string::npos) return true;
+    return false;
+  }));
+  EXPECT_THAT(test::readText(b.log), HasSubstr("cmd 0.3000 0.0000 0.0000\nstop\n"));
+  // A new command moves it again.
+  robot.command({0.1, 0.0, 0.0});
+  EXPECT_TRUE(test::eventually(
+      [&] { return test::readText(b.log).find("cmd 0.1000") != std::string::npos; }));
+}
+
+TEST(ProcessRobot, ACommandThatDoesNotExistIsBadInput) {
+  const Bridge b = makeBridgeDir("process_missing");
+  ProcessRobot robot(test::robotFrom("  type: process\n  command: /nonexistent/gnm-bridge\n"));
+  try {
+    robot.start();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot run '/nonexistent/gnm-bridge'"));
+    EXPECT_THAT(e.what(), HasSubstr("No such file or directory"));
+  }
+}
+
+TEST(ProcessRobot, ABridgeThatDiesIsAFaultThatStopsTheRun) {
+  const Bridge b = makeBridgeDir("process_dies");
+  ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b) + ", --die-after, 2")));
+  robot.start();
+  try {
+    for (int i = 0; i < 50; ++i) {
+      robot.command({0.1, 0.0, 0.0});
+      robot.nextFrame(0.5);
+    }
+    FAIL() << "expected RobotFault";
+  } catch (const RobotFault& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exited with status 3"));
+    EXPECT_THAT(e.what(), HasSubstr("robot stopped"));
+  }
+  bool fault_event = false;
+  for (const auto& e : robot.pollEvents()) fault_event |= e.kind == RobotEvent::Kind::kFault;
+  EXPECT_TRUE(fault_event);
+  // Commands after a fault go nowhere and do not throw.
+  robot.command({0.1, 0.0, 0.0});
+}
+
+TEST(ProcessRobot, GarbageFromTheBridgeIsAFault) {
+  const Bridge b = makeBridgeDir("process_garbage");
+  ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b) + ", --garbage-after, 1")));
+  robot.start();
+  robot.command({0.1, 0.0, 0.0});
+  try {
+    for (int i = 0; i < 50; ++i) robot.nextFrame(0.5);
+    FAIL() << "expected RobotFault";
+  } catch (const RobotFault& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'velocity is 0.2 or so' is not in the protocol"));
+  }
+  EXPECT_TRUE(test::eventually([&] {
+    return test::readText(b.log).find("cmd 0.1000 0.0000 0.0000\nstop") != std::string::npos;
+  }));
+}
+
+TEST(ProcessRobot, BridgeEventsReachTheConsumer) {
+  const Bridge b = makeBridgeDir("process_events");
+  ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b) + ", --collide-after, 1")));
+  robot.start();
+  robot.command({0.1, 0.0, 0.0});
+  EXPECT_TRUE(test::eventually([&] {
+    for (const auto& e : robot.pollEvents())
+      if (e.kind == RobotEvent::Kind::kCollision && e.message == "collision: front bumper")
+        return true;
+    return false;
+  }));
+}
+
+TEST(ProcessRobot, AReportedFaultEndsTheRun) {
+  const Bridge b = makeBridgeDir("process_fault");
+  ProcessRobot robot(test::robotFrom(processDriver(b, withFrames(b) + ", --fault-after, 1")));
+  robot.start();
+  robot.command({0.1, 0.0, 0.0});
+  EXPECT_THROW(
+      {
+        for (int i = 0; i < 50; ++i) robot.nextFrame(0.5);
+      },
+      RobotFault);
+  EXPECT_THAT(*robot.faultReason(), HasSubstr("emergency stop pressed"));
+}
+
+TEST(ProcessRobot, ASilentOrUnhealthyBridgeFailsToStart) {
+  const Bridge b = makeBridgeDir("process_silent");
+  {
+    ProcessRobot robot(test::robotFrom(
+        processDriver(b, ", --silent", "  startup_timeout: 0.5\n").replace(0, 0, "")));
+    try {
+      robot.start();
+      FAIL() << "expected RobotFault";
+    } catch (const RobotFault& e) {
+      EXPECT_THAT(e.what(), HasSubstr("sent no `health ok` within"));
+    }
+  }
+  ProcessRobot robot(test::robotFrom(processDriver(b, ", --unhealthy")));
+  try {
+    robot.start();
+    FAIL() << "expected RobotFault";
+  } catch (const RobotFault& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the bridge reports: motor driver overheated"));
+  }
+}
+
+// A camera from a video file, replayed at the config's rate, for a bridge that sends no frames.
+TEST(ProcessRobot, ImagesFromAVideoFileCamera) {
+  const Bridge b = makeBridgeDir("process_camera");
+  const std::string video = (b.dir / "clip.avi").string();
+  {
+    cv::VideoWriter writer(video, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                           30.0, cv::Size(80, 60));
+    ASSERT_TRUE(writer.isOpened());
+    for (int i = 0; i < 60; ++i) writer.write(cv::Mat(60, 80, CV_8UC3, cv::Scalar(i * 4, 50, 200)));
+  }
+  ProcessRobot robot(test::robotFrom(
+      processDriver(b, "", "  camera: {source: " + video + ", replay_rate: 40}\n")));
+  robot.start();
+  const auto f = robot.nextFrame(2.0);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->image.size(), cv::Size(32, 24));
+  EXPECT_NEAR(f->image.at<cv::Vec3b>(5, 5)[2], 200, 12);
+  // The file ends after 1.5 s at 40 fps: the run ends with that reason.
+  try {
+    for (int i = 0; i < 40; ++i) robot.nextFrame(1.0);
+    FAIL() << "expected RobotFault";
+  } catch (const RobotFault& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the video ended"));
+  }
+}
+
+TEST(ProcessRobot, AMissingCameraFileIsAConfigError) {
+  const Bridge b = makeBridgeDir("process_nocam");
+  try {
+    ProcessRobot robot(test::robotFrom(processDriver(b, "", "  camera: /no/such/clip.mp4\n")));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bench.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("driver.camera"));
+    EXPECT_THAT(e.what(), HasSubstr("no file /no/such/clip.mp4"));
+  }
+  EXPECT_THROW(ProcessRobot(test::robotFrom(processDriver(b, "", "  camera: /dev/video97\n"))),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace gnm
