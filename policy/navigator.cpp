@@ -9,6 +9,13 @@
 
 namespace gnm {
 
+// The model labels unrelated images 20 steps and related ones 0..20 ahead; from a moving
+// context a sim-trained model puts even the node the robot is at 12-15 steps away, so the
+// navigator relocalises (and finally gives up as lost) only when the whole window looks unrelated.
+constexpr double kRelocaliseAbove = 15.0;
+
+NavigatorOptions::NavigatorOptions() { localizer.relocalise_above = kRelocaliseAbove; }
+
 NavigatorOptions NavigatorOptions::authors() {
   NavigatorOptions o;
   o.localizer.window_behind = 4;

@@ -20,6 +20,7 @@
 namespace gnm {
 
 struct NavigatorOptions {
+  NavigatorOptions();
   LocalizerOptions localizer;
   // The authors' close_threshold (model steps): a subgoal this near is passed for the next one.
   double close_threshold = 3.0;
