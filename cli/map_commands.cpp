@@ -166,10 +166,15 @@ int recordMap(CommandContext& ctx, const RecordArgs& o) {
   Recorder recorder(*store, robot.name, robot.frame_rate, ropt, gnm.get());
 
   g_interrupted = false;
+  // SIGTERM too (a service manager, `kill`): a hardware driver must get to stop the robot.
   struct RestoreSignal {
     void (*old)(int);
-    ~RestoreSignal() { std::signal(SIGINT, old); }
-  } restore{std::signal(SIGINT, onInterrupt)};
+    void (*old_term)(int);
+    ~RestoreSignal() {
+      std::signal(SIGINT, old);
+      std::signal(SIGTERM, old_term);
+    }
+  } restore{std::signal(SIGINT, onInterrupt), std::signal(SIGTERM, onInterrupt)};
   r.start();
   auto teleop = makeTeleop(o.teleop, r);
   const bool tty = isatty(STDERR_FILENO);

@@ -1,10 +1,15 @@
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <iomanip>
 #include <numbers>
 
 #include "cli/command_context.h"
+#include "core/errors.h"
 #include "core/json_writer.h"
 #include "robots/robot_catalog.h"
+#include "robots/robot_factory.h"
 
 namespace gnm::cli {
 namespace {
@@ -56,6 +61,140 @@ void printRobot(std::ostream& out, const RobotConfig& r) {
       << r.controller.waypoint_index << "\n"
       << "  driver        " << r.driver.type << ", watchdog " << r.driver.watchdog_timeout << " s\n";
   for (const auto& s : r.sources) out << "  source        " << s << "\n";
+}
+
+// ---- gnm robots check: connect with the config's driver, read frames, stop.
+
+std::atomic<bool> g_check_interrupted{false};
+extern "C" void onCheckSignal(int) { g_check_interrupted = true; }
+
+// Fewer frames per second than this share of frame_rate is a camera too slow for the config.
+constexpr double kMinRateShare = 0.8;
+
+struct CheckReport {
+  std::string failed_part;  // empty when healthy
+  std::string reason;
+  double connect_s = 0;
+  int frames_wanted = 0;
+  int frames = 0;
+  double rate = 0;
+  int width = 0, height = 0;
+  Pose2 odometry_first, odometry_last;
+  std::vector<RobotEvent> events;
+  bool stopped = false;
+};
+
+const char* kindName(RobotEvent::Kind k) {
+  return k == RobotEvent::Kind::kFault ? "fault"
+         : k == RobotEvent::Kind::kCollision ? "collision"
+                                              : "info";
+}
+
+CheckReport checkRobot(const RobotConfig& config, int frames_wanted) {
+  CheckReport rep;
+  rep.frames_wanted = frames_wanted;
+  auto robot = makeRobot(config, nullptr);  // bad config: InputError, exit 2
+  const auto fail = [&](const std::string& part, const std::string& why) {
+    if (rep.failed_part.empty()) {
+      rep.failed_part = part;
+      rep.reason = why;
+    }
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    robot->start();
+  } catch (const RobotFault& e) {
+    fail("connect", e.what());
+    return rep;
+  }
+  rep.connect_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A frame may take a few periods to come, never more than a couple of seconds.
+  const double frame_timeout = std::max(2.0, 5.0 / config.frame_rate);
+  double first_stamp = 0, last_stamp = 0;
+  try {
+    while (rep.frames < frames_wanted && !g_check_interrupted) {
+      robot->command(VelocityCommand::zero());  // keeps the watchdog fed, moves nothing
+      const auto f = robot->nextFrame(frame_timeout);
+      for (auto& e : robot->pollEvents()) rep.events.push_back(e);
+      if (!f) {
+        fail("camera", "no frame within " + std::to_string(frame_timeout).substr(0, 4) + " s");
+        break;
+      }
+      if (rep.frames == 0) {
+        first_stamp = f->stamp;
+        rep.odometry_first = f->odometry;
+        rep.width = f->image.cols;
+        rep.height = f->image.rows;
+      }
+      last_stamp = f->stamp;
+      rep.odometry_last = robot->odometry();
+      ++rep.frames;
+    }
+  } catch (const RobotFault& e) {
+    fail("robot", e.what());
+  }
+  if (g_check_interrupted) fail("check", "interrupted (Ctrl-C)");
+  if (rep.frames > 1 && last_stamp > first_stamp)
+    rep.rate = (rep.frames - 1) / (last_stamp - first_stamp);
+  if (rep.failed_part.empty() && rep.frames > 1 && rep.rate < kMinRateShare * config.frame_rate) {
+    std::ostringstream why;
+    why << std::fixed << std::setprecision(1) << rep.rate << " frames/s, under "
+        << kMinRateShare * 100 << "% of frame_rate " << config.frame_rate;
+    fail("camera", why.str());
+  }
+  if (rep.failed_part.empty() &&
+      (rep.width != config.camera.width || rep.height != config.camera.height))
+    fail("camera", "images are " + std::to_string(rep.width) + "x" + std::to_string(rep.height) +
+                       ", the config says " + std::to_string(config.camera.width) + "x" +
+                       std::to_string(config.camera.height));
+  robot->command(VelocityCommand::zero());
+  robot->stop();
+  rep.stopped = true;
+  for (auto& e : robot->pollEvents()) rep.events.push_back(e);
+  for (const auto& e : rep.events)
+    if (e.kind == RobotEvent::Kind::kFault) fail("robot", e.message);
+  return rep;
+}
+
+void writeCheckJson(JsonWriter& j, const RobotConfig& r, const CheckReport& rep) {
+  j.beginObject().field("robot", r.name).field("file", r.file).field("driver", r.driver.type);
+  j.field("healthy", rep.failed_part.empty());
+  if (!rep.failed_part.empty()) j.field("failed", rep.failed_part).field("reason", rep.reason);
+  j.field("connect_s", rep.connect_s);
+  j.key("camera").beginObject().field("frames", rep.frames).field("wanted", rep.frames_wanted);
+  j.field("rate", rep.rate).field("config_rate", r.frame_rate);
+  j.field("width", rep.width).field("height", rep.height).endObject();
+  j.key("odometry").beginObject();
+  j.key("first").numbers({rep.odometry_first.x(), rep.odometry_first.y(), rep.odometry_first.yaw()});
+  j.key("last").numbers({rep.odometry_last.x(), rep.odometry_last.y(), rep.odometry_last.yaw()});
+  j.endObject();
+  j.key("events").beginArray();
+  for (const auto& e : rep.events)
+    j.beginObject().field("kind", kindName(e.kind)).field("message", e.message).endObject();
+  j.endArray().field("stopped", rep.stopped).endObject();
+}
+
+void printCheck(std::ostream& out, const RobotConfig& r, const CheckReport& rep) {
+  out << std::fixed << std::setprecision(2);
+  out << r.name << " (" << r.driver.type << " driver, " << r.file << ")\n";
+  if (rep.failed_part == "connect") {
+    out << "  connect   FAILED: " << rep.reason << "\n";
+  } else {
+    out << "  connect   ok in " << rep.connect_s << " s\n"
+        << "  camera    " << rep.frames << "/" << rep.frames_wanted << " frames, "
+        << std::setprecision(1) << rep.rate << " Hz (frame_rate " << r.frame_rate << "), "
+        << rep.width << "x" << rep.height << "\n"
+        << std::setprecision(3) << "  odometry  (" << rep.odometry_last.x() << ", "
+        << rep.odometry_last.y() << ", " << rep.odometry_last.yaw() << ")\n";
+    out << "  events    " << (rep.events.empty() ? "none" : "") << "\n";
+    for (const auto& e : rep.events) out << "    " << kindName(e.kind) << ": " << e.message << "\n";
+    out << "  stop      " << (rep.stopped ? "zero velocity sent, robot stopped" : "-") << "\n";
+  }
+  if (rep.failed_part.empty()) {
+    out << "healthy\n";
+  } else {
+    out << "NOT healthy: " << rep.failed_part << ": " << rep.reason << "\n";
+  }
 }
 
 }  // namespace
@@ -111,6 +250,41 @@ void registerRobotsCommands(CLI::App& app, CommandContext& ctx) {
         printRobot(ctx.out, r);
       }
       return 0;
+    };
+  });
+
+  auto* check = robots->add_subcommand(
+      "check", "Connect to a robot with its driver, read frames, report rates, send zero, stop");
+  auto check_target = std::make_shared<std::string>();
+  auto check_frames = std::make_shared<int>(20);
+  auto json_check = std::make_shared<bool>(false);
+  check->add_option("robot", *check_target, "A robot name or YAML file with a hardware driver")
+      ->required();
+  check->add_option("--frames", *check_frames, "Frames to read")
+      ->default_val(20)
+      ->check(CLI::Range(1, 100000));
+  check->add_flag("--json", *json_check, "Print JSON");
+  check->callback([&ctx, check_target, check_frames, json_check] {
+    ctx.run = [&ctx, check_target, check_frames, json_check] {
+      const RobotConfig r = RobotCatalog().load(*check_target);
+      g_check_interrupted = false;
+      struct RestoreSignals {
+        void (*old_int)(int);
+        void (*old_term)(int);
+        ~RestoreSignals() {
+          std::signal(SIGINT, old_int);
+          std::signal(SIGTERM, old_term);
+        }
+      } restore{std::signal(SIGINT, onCheckSignal), std::signal(SIGTERM, onCheckSignal)};
+      const CheckReport rep = checkRobot(r, *check_frames);
+      if (*json_check) {
+        JsonWriter j;
+        writeCheckJson(j, r, rep);
+        ctx.out << j.str() << "\n";
+      } else {
+        printCheck(ctx.out, r, rep);
+      }
+      return rep.failed_part.empty() ? 0 : 1;
     };
   });
 }

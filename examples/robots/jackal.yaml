@@ -24,5 +24,12 @@ camera:
 controller:
   type: authors
   waypoint_index: 2
+# ROS 1 on the Jackal (Clearpath's jackal_base); `--sim W.ot` simulates it instead. The camera
+# is read directly from its device, so no image topic is needed.
 driver:
-  type: sim
+  type: ros
+  master_uri: http://localhost:11311
+  cmd_vel_topic: /cmd_vel
+  odom_topic: /odometry/filtered
+  camera: /dev/video0
+  watchdog_timeout: 0.5

@@ -24,5 +24,12 @@ camera:
 controller:
   type: authors
   waypoint_index: 2
+# ROS 1 on the robot (Kobuki base, usb_cam); `--sim W.ot` simulates it instead. Topic names are
+# the usual ones for these packages: check yours with `rostopic list`.
 driver:
-  type: sim
+  type: ros
+  master_uri: http://localhost:11311
+  cmd_vel_topic: /mobile_base/commands/velocity
+  image_topic: /usb_cam/image_raw
+  odom_topic: /odom
+  watchdog_timeout: 0.5

@@ -25,5 +25,14 @@ camera:
 controller:
   type: holonomic
   waypoint_index: 2
+# The real Tello through its SDK 2.0 (join its Wi-Fi first); `--sim W.ot` simulates it instead.
 driver:
-  type: sim
+  type: tello
+  address: 192.168.10.1   # the Tello on its own access point
+  command_port: 8889
+  state_port: 8890
+  video_port: 11111       # H.264 over UDP, decoded by OpenCV's FFmpeg backend
+  takeoff: true
+  min_battery: 15         # percent: no takeoff below, and it lands when it gets there
+  rc_max: 60              # stick at max_v / max_w: a gentle indoor scale
+  watchdog_timeout: 0.5

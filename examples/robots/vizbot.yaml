@@ -22,5 +22,14 @@ camera:
 controller:
   type: authors
   waypoint_index: 2
+# Custom firmware: the example serial bridge (adapt its wheel protocol to the controller's;
+# track 235 mm and 508.8 ticks per turn of a 72 mm wheel are the Create 2 OI spec) and
+# the fisheye on V4L2; `--sim W.ot` simulates it instead.
 driver:
-  type: sim
+  type: process
+  command: python3
+  args: [../bridges/serial_motor_bridge.py, --port, /dev/ttyUSB0, --baud, "115200",
+         --track, "0.235", --ticks-per-metre, "2249"]
+  startup_timeout: 5
+  camera: /dev/video0
+  watchdog_timeout: 0.5
