@@ -19,7 +19,7 @@ if(GNM_SANITIZE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio features2d)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(ompl REQUIRED)
 find_package(octomap REQUIRED)

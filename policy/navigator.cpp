@@ -28,6 +28,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.advance_on_subgoal_distance = false;
   o.subgoal_ahead = 0;
   o.progress_slack = 0.0;
+  o.bearing_gain = 0.0;
   return o;
 }
 
@@ -41,6 +42,7 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       robot_(robot),
       options_(options),
       localizer_(map, images, model, embeddings, options.localizer),
+      bearing_(robot.camera),
       planner_(map),
       buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
@@ -188,7 +190,9 @@ NavigatorStep Navigator::step(const Frame& frame) {
     return s;
   }
   GnmPrediction p;
+  cv::Mat target_image;
   if (here == goal_ && !goal_image_.empty()) {
+    target_image = goal_image_;
     p = model_.predict(images, goal_image_);
     checkPrediction(p);
     s.subgoal_distance = p.distance;
@@ -212,12 +216,26 @@ NavigatorStep Navigator::step(const Frame& frame) {
     }
     s.subgoal = path_[target];
     s.subgoal_distance = p.distance;
+    target_image = images_.get(map_.node(path_[target]));
     if (path_[target] == goal_ && goal_image_.empty() && p.distance < options_.goal_threshold) {
       s.reached = true;
       return s;
     }
   }
   s.waypoints = toWaypoints(p);
+  if (options_.bearing_gain > 0 && !target_image.empty()) {
+    if (const auto b = bearing_.estimate(images.back(), target_image)) {
+      s.bearing = options_.bearing_gain * b->bearing;
+      const double c = std::cos(*s.bearing), sn = std::sin(*s.bearing);
+      for (NormalisedWaypoint& w : s.waypoints) {
+        const double x = w.x, y = w.y, wc = w.cos_yaw, ws = w.sin_yaw;
+        w.x = c * x - sn * y;
+        w.y = sn * x + c * y;
+        w.cos_yaw = c * wc - sn * ws;
+        w.sin_yaw = sn * wc + c * ws;
+      }
+    }
+  }
   s.command = controller_.compute(s.waypoints, robot_);
   return s;
 }

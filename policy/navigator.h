@@ -15,6 +15,7 @@
 #include "policy/navigator_model.h"
 #include "robots/controllers/waypoint_controller.h"
 #include "robots/robot.h"
+#include "policy/visual_bearing.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -40,6 +41,11 @@ struct NavigatorOptions {
   // alone lets the estimate jump several nodes ahead, and a subgoal far ahead cuts corners into
   // door frames. 0 turns it off (the authors' recipe has nothing like it).
   double progress_slack = 0.5;
+  // Turn the GNM's waypoints by the visual bearing to the subgoal image (VisualBearing: the
+  // heading change that matched features imply), times this gain; 0 turns it off. A sim-trained
+  // waypoint head can be nearly blind to the goal (it learns to continue the context's motion);
+  // the bearing keeps the robot on the taught heading while the model sets the pace.
+  double bearing_gain = 1.0;
 
   // The authors' deployment recipe (drive-any-robot navigate.py) as options, the baseline:
   // score the nodes from 4 behind to 4 ahead of the last estimate, the smallest predicted
@@ -60,6 +66,7 @@ struct NavigatorStep {
   bool reached = false;
   bool lost = false;          // the localiser found no node under its relocalise threshold
   bool no_path = false;       // the estimate cannot reach the goal in the map
+  std::optional<double> bearing;  // rad, + left: the visual bearing applied, when one was found
   bool replanned = false;     // a new path was planned this step
   bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
   std::size_t remaining = 0;  // nodes left on the path after the estimate
@@ -111,6 +118,7 @@ class Navigator {
   RobotConfig robot_;
   NavigatorOptions options_;
   Localizer localizer_;
+  VisualBearing bearing_;
   Planner planner_;
   ContextBuffer buffer_;
   NodeId goal_ = -1;
