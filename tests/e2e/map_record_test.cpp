@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "mapping/map_store.h"
+#include "robots/teleop/teleop_path.h"
 #include "tests/e2e/map_test_bundle.h"
 #include "tests/support/run_gnm.h"
 
@@ -200,6 +201,43 @@ namespace {
 // and a plan from one traversal to the other that must take a linked edge. With the random test
 // network the links are noise (the threshold admits every scored pair), so this checks the
 // pipeline, not link quality, which needs a trained model.
+// The done-when of the map issue with the shipped, trained model and the default link
+// threshold: a second drive along the taught route (starting 0.15 m to the side) gets linked to
+// the first by what the model sees, and a plan from the first traversal's start to the second's
+// end crosses over on a linked edge.
+TEST(MapRecord, ARevisitLinksWithTheShippedModelAndThePlanCrossesOver) {
+  const std::string model = sourcePath("examples/models/gnm_sim.yaml");
+  const auto dir = tempDir("map_record_revisit");
+  const auto map = (dir / "map").string();
+  const Pose2 taught_start = *TeleopPath::load(scene().path.string()).start;
+  const Eigen::Vector2d heading(std::cos(taught_start.yaw()), std::sin(taught_start.yaw()));
+  const Eigen::Vector2d aside =
+      taught_start.translation() + 0.15 * Eigen::Vector2d(-heading.y(), heading.x());
+  const std::string start = std::to_string(aside.x()) + "," + std::to_string(aside.y()) + "," +
+                            std::to_string(taught_start.yaw());
+  for (int i = 0; i < 2; ++i) {
+    std::vector<std::string> args{"map",      "record",
+                                  "--robot",  "locobot",
+                                  "--sim",    scene().world.string(),
+                                  "--teleop", "path:" + scene().path.string(),
+                                  "--out",    map,
+                                  "--dt",     "1"};
+    if (i == 1) {
+      args.insert(args.end(), {"--append", "--start", start, "--seed", "7"});
+    }
+    const RunResult r = runGnm(args);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  RunResult r = runGnm({"map", "link", map, "--model", model, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(has(r.out, "\"across_traversals\":0,")) << r.out;
+  const TopoMap m = MapStore::open(map).load();
+  const NodeId from = m.traversalNodes(0).front(), to = m.traversalNodes(1).back();
+  r = runGnm({"plan", map, "--from", std::to_string(from), "--to", std::to_string(to), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "\"kind\":\"linked\"")) << r.out;
+}
+
 TEST(MapRecord, TwoCrossingTraversalsPruneLinkAndPlanAcross) {
   const std::string model = randomGnmBundle();
   const auto dir = tempDir("map_record_crossing");
