@@ -4,7 +4,7 @@
 #
 #   gnm eval examples/eval/degradations.yaml --out runs/degradations
 #
-# Runtime: see the header's last line (2 cores, shared).
+# Runtime: 48 episodes in 218 s on the 2-core VM shared with a test run (2026-12-13).
 format: gnm-eval/1
 description: degradations on LoCoBot and Vizbot in held-out worlds
 model: ../models/gnm_sim.yaml

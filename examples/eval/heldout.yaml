@@ -5,7 +5,7 @@
 #
 #   gnm eval examples/eval/heldout.yaml --out runs/heldout
 #
-# Runtime: see the header's last line (2 cores, shared).
+# Runtime: 40 episodes in 117 s on the 2-core VM shared with a test run (2026-12-13).
 format: gnm-eval/1
 description: held-out worlds of five styles
 model: ../models/gnm_sim.yaml
