@@ -25,6 +25,8 @@ const char* toString(RunOutcome outcome) {
       return "collision";
     case RunOutcome::kInterrupted:
       return "interrupted";
+    case RunOutcome::kRobotFault:
+      return "robot_fault";
   }
   return "?";
 }
@@ -82,7 +84,14 @@ class Loop {
       if (safety_.timeUp(now()))
         return end(RunOutcome::kTimeLimit,
                    fmt("the time limit of %.1f s was reached", o_.safety.time_limit));
-      const auto frame = robot_.nextFrame(safety_.frameTimeout());
+      std::optional<Frame> frame;
+      try {
+        frame = robot_.nextFrame(safety_.frameTimeout());
+      } catch (const RobotFault& e) {
+        for (const RobotEvent& ev : robot_.pollEvents())
+          if (ev.kind != RobotEvent::Kind::kFault) event("info", ev.message);
+        return end(RunOutcome::kRobotFault, std::string("robot fault: ") + e.what());
+      }
       for (const RobotEvent& e : robot_.pollEvents()) {
         if (e.kind == RobotEvent::Kind::kCollision) {
           event("collision", e.message);

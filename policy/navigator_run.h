@@ -21,6 +21,7 @@ enum class RunOutcome {
   kNoFrames,
   kCollision,
   kInterrupted,
+  kRobotFault,  // the driver gave up (a bridge died, a link was lost); it stopped the robot
 };
 const char* toString(RunOutcome outcome);
 

@@ -31,6 +31,11 @@ class FakeRobot : public Robot {
   const RobotConfig& config() const override { return config_; }
   void start() override { started = true; }
   std::optional<Frame> nextFrame(double timeout_s) override {
+    if (fault_at_frame >= 0 && static_cast<long>(frames_sent) == fault_at_frame) {
+      stop();  // as a driver does before it gives up
+      events_.push_back({RobotEvent::Kind::kFault, clock_.t, "bridge exited"});
+      throw RobotFault("the bridge exited");
+    }
     if (!frames_on || (frames_until >= 0 && frames_sent >= frames_until)) {
       clock_.t += timeout_s;
       return std::nullopt;
@@ -69,6 +74,7 @@ class FakeRobot : public Robot {
   bool frames_on = true;
   long frames_until = -1;  // stop delivering frames after this many (-1: never)
   long collide_at_frame = -1;
+  long fault_at_frame = -1;  // nextFrame throws RobotFault here (-1: never)
   std::size_t position = 0;
   std::size_t frames_sent = 0;
   VelocityCommand last;

@@ -156,6 +156,15 @@ TEST(Safety, CollisionStopsTheRun) {
   EXPECT_EQ(s.robot.calls.back(), 's');
 }
 
+TEST(Safety, ADriverFaultEndsTheRunWithItsReasonAndTheRobotStopped) {
+  Scene s;
+  s.robot.fault_at_frame = 8;
+  const NavigationResult r = s.run();
+  EXPECT_EQ(r.outcome, RunOutcome::kRobotFault) << r.reason;
+  EXPECT_NE(r.reason.find("the bridge exited"), std::string::npos) << r.reason;
+  EXPECT_EQ(s.robot.calls.back(), 's');
+}
+
 TEST(Safety, TimeLimitStopsTheRun) {
   Scene s;
   s.model.forward = 0;  // waypoints at the robot: it never moves
