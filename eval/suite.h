@@ -74,7 +74,9 @@ struct EpisodeLimits {
 //     steering_clipped: {steer_scale: 0.5}
 struct Suite {
   static constexpr const char* kFormat = "gnm-eval/1";
-  // Generated worlds below this seed are the training worlds (gnm dataset collect).
+  // Small seeds are what the examples, tests and demo generate; `gnm dataset collect` seeds its
+  // worlds with 64-bit hashes of its own seed (mix(seed, 1000 + i)), practically never in
+  // [1000, 2e9]. So a suite's generated world is neither a training nor a demo world.
   static constexpr std::uint64_t kMinHeldOutSeed = 1000;
 
   std::string file;

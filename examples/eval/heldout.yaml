@@ -1,5 +1,6 @@
 # Held-out worlds: five generated worlds of five styles, none of them a training world (the
-# training data used seeds below 1000), for LoCoBot (never in the training data) and Vizbot.
+# collector seeds its worlds with 64-bit hashes; eval seeds are >= 1000 and small), for LoCoBot
+# (never in the training data) and Vizbot.
 # Each (world, robot, route): the scripted teach traversal, then both methods navigate from
 # near its start to its last frame.
 #
