@@ -175,4 +175,15 @@ void HardwareRobot::fault(const std::string& reason) {
   frames().close(*faultReason());
 }
 
+std::unique_ptr<CameraSource> HardwareRobot::startCamera(const CameraSourceSettings& settings) {
+  auto camera = std::make_unique<CameraSource>(settings, config_.camera);
+  try {
+    camera->start();
+  } catch (const RobotFault& e) {
+    fault(e.what());
+    throw RobotFault(*faultReason());
+  }
+  return camera;
+}
+
 }  // namespace gnm

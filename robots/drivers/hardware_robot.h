@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/clock.h"
+#include "robots/drivers/camera_source.h"
 #include "robots/drivers/command_watchdog.h"
 #include "robots/drivers/latest_frame.h"
 #include "robots/robot.h"
@@ -60,6 +62,8 @@ class HardwareRobot : public Robot {
   void shutdown();
   // The robot cannot go on: stop it, say why once, end the frames.
   void fault(const std::string& reason);
+  // Makes and starts the configured camera; one that cannot start faults the robot (RobotFault).
+  std::unique_ptr<CameraSource> startCamera(const CameraSourceSettings& settings);
   void addEvent(RobotEvent::Kind kind, const std::string& message);
   void setOdometry(const Pose2& pose);
   bool faulted() const { return faulted_; }

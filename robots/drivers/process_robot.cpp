@@ -76,15 +76,7 @@ void ProcessRobot::start() {
           std::to_string(startup_timeout_).substr(0, 4) + " s");
     throw RobotFault(*faultReason());
   }
-  if (camera_settings_) {
-    camera_ = std::make_unique<CameraSource>(*camera_settings_, config_.camera);
-    try {
-      camera_->start();
-    } catch (const RobotFault& e) {
-      fault(e.what());
-      throw RobotFault(*faultReason());
-    }
-  }
+  if (camera_settings_) camera_ = startCamera(*camera_settings_);
   startControl();
 }
 

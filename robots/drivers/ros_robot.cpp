@@ -118,13 +118,7 @@ void RosRobot::start() {
   ros_->spinner = std::make_unique<ros::AsyncSpinner>(1);
   ros_->spinner->start();
   if (camera_settings_) {
-    camera_ = std::make_unique<CameraSource>(*camera_settings_, config_.camera);
-    try {
-      camera_->start();
-    } catch (const RobotFault& e) {
-      fault(e.what());
-      throw RobotFault(*faultReason());
-    }
+    camera_ = startCamera(*camera_settings_);
   } else if (!topic_frames_.waitNewer(0, deadline)) {
     fault("no image on " + image_topic_ + " within " +
           std::to_string(startup_timeout_).substr(0, 4) + " s");
