@@ -35,15 +35,7 @@ const SimScene& scene() {
     out.dir = tempDir("map_record_scene");
     out.world = out.dir / "office.ot";
     out.path = out.dir / "route.yaml";
-    RunResult r = runGnm({"sim", "world", "generate", "--style", "office", "--seed", "3", "--size",
-                          "12x10", "--out", out.world.string()});
-    EXPECT_EQ(r.exit_code, 0) << r.out;
-    for (int seed = 1; seed < 20; ++seed) {
-      r = runGnm({"sim", "world", "route", "--world", out.world.string(), "--robot", "locobot",
-                  "--length", "8", "--seed", std::to_string(seed), "--out", out.path.string()});
-      if (r.exit_code == 0) break;
-    }
-    EXPECT_EQ(r.exit_code, 0) << r.out;
+    makeOfficeWorldAndRoute(out.world, out.path, "12x10", "8");
     return out;
   }();
   return s;

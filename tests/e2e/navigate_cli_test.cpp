@@ -41,16 +41,9 @@ const Scene& scene() {
     out.world = out.dir / "w.ot";
     out.route = out.dir / "route.yaml";
     out.map = out.dir / "map";
-    RunResult r = runGnm({"sim", "world", "generate", "--style", "office", "--seed", "3", "--size",
-                          "8x6", "--out", out.world.string()});
-    EXPECT_EQ(r.exit_code, 0) << r.out;
-    for (int seed = 1; seed < 20; ++seed) {
-      r = runGnm({"sim", "world", "route", "--world", out.world.string(), "--robot", "locobot",
-                  "--length", "4", "--seed", std::to_string(seed), "--out", out.route.string()});
-      if (r.exit_code == 0) break;
-    }
-    EXPECT_EQ(r.exit_code, 0) << r.out;
-    r = runGnm({"map", "record", "--robot", "locobot", "--sim", out.world.string(), "--teleop",
+    makeOfficeWorldAndRoute(out.world, out.route, "8x6", "4");
+    RunResult r =
+        runGnm({"map", "record", "--robot", "locobot", "--sim", out.world.string(), "--teleop",
                 "path:" + out.route.string(), "--out", out.map.string(), "--dt", "1"});
     EXPECT_EQ(r.exit_code, 0) << r.out;
     r = runGnm({"map", "edit", out.map.string(), "-c", "name 5 door; save"});

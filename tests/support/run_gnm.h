@@ -1,9 +1,8 @@
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
@@ -81,6 +80,22 @@ inline void writeFile(const std::filesystem::path& p, const std::string& text) {
 
 inline std::string sourcePath(const std::string& relative) {
   return std::string(GNM_SOURCE_DIR) + "/" + relative;
+}
+
+// Through the real binary: an office world (seed 3) of `size` ("WxD" metres) and a LoCoBot
+// route of about `length` metres through it, from the first route seed that has one.
+inline void makeOfficeWorldAndRoute(const std::filesystem::path& world,
+                                    const std::filesystem::path& route, const std::string& size,
+                                    const std::string& length) {
+  RunResult r = runGnm({"sim", "world", "generate", "--style", "office", "--seed", "3", "--size",
+                        size, "--out", world.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  for (int seed = 1; seed < 20; ++seed) {
+    r = runGnm({"sim", "world", "route", "--world", world.string(), "--robot", "locobot",
+                "--length", length, "--seed", std::to_string(seed), "--out", route.string()});
+    if (r.exit_code == 0) break;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.out;
 }
 
 }  // namespace gnm::test
