@@ -1,8 +1,10 @@
 #include "mapping/localizer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -150,7 +152,7 @@ Localization Localizer::update(const std::vector<cv::Mat>& context) {
   };
 
   if (poor) {
-    result.lost = best->second > options_.relocalise_above;
+    result.lost = best->second > options_.relocalise_above && !clearWinner(scores, best->second);
     // A good global winner replaces a window that was plainly wrong; when lost, the estimate
     // stays (or becomes the best guess, when there was none).
     if (!result.lost || !estimate_) {
@@ -182,12 +184,54 @@ Localization Localizer::update(const std::vector<cv::Mat>& context) {
   return result;
 }
 
+bool Localizer::clearWinner(const std::vector<std::pair<NodeId, float>>& scores,
+                            double best) const {
+  if (!std::isfinite(options_.lost_margin) || scores.size() < 4) return false;
+  std::vector<float> d;
+  d.reserve(scores.size());
+  for (const auto& [id, v] : scores) d.push_back(v);
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] - best >= options_.lost_margin;
+}
+
+std::vector<NodeId> Localizer::lookalikeCandidates(const cv::Mat& image, std::size_t k) {
+  if (k == 0) return {};
+  // Zero-mean, unit-norm grey thumbnails: their dot product is the normalised correlation.
+  auto thumbnail = [](const cv::Mat& bgr) {
+    cv::Mat grey, small;
+    if (bgr.channels() == 3)
+      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    else
+      grey = bgr;
+    cv::resize(grey, small, cv::Size(32, 24), 0, 0, cv::INTER_AREA);
+    small.convertTo(small, CV_32F);
+    small -= cv::mean(small)[0];
+    const double norm = cv::norm(small);
+    if (norm > 1e-6) small /= norm;
+    return small;
+  };
+  const cv::Mat query = thumbnail(image);
+  std::vector<std::pair<double, NodeId>> ranked;
+  for (const auto& [id, node] : map_.nodes())
+    ranked.emplace_back(-query.dot(thumbnail(images_.get(node))), id);
+  const std::size_t n = std::min(k, ranked.size());
+  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(n), ranked.end());
+  std::vector<NodeId> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back(ranked[i].second);
+  return out;
+}
+
 GoalMatch Localizer::localizeImage(const cv::Mat& goal) {
   if (goal.empty()) throw std::invalid_argument("Localizer::localizeImage: empty goal image");
   if (map_.nodeCount() == 0) throw std::invalid_argument("Localizer::localizeImage: empty map");
   const std::vector<cv::Mat> goal_context(model_.contextLength(), goal);
-  const std::vector<NodeId> candidates =
+  std::vector<NodeId> candidates =
       globalCandidates(model_.embedding(goal_context), options_.goal_candidates);
+  // The embedding compares a static context of the goal with the nodes' moving contexts, which
+  // can miss the very node the goal was taken at: add the nodes whose own images look most alike.
+  for (NodeId id : lookalikeCandidates(goal, options_.goal_lookalikes))
+    if (std::find(candidates.begin(), candidates.end(), id) == candidates.end())
+      candidates.push_back(id);
   GoalMatch match;
   match.distance = std::numeric_limits<double>::infinity();
   const int length = model_.contextLength();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
@@ -24,12 +25,19 @@ struct LocalizerOptions {
   // distance the model was trained to give unrelated images (20).
   double relocalise_above = 10.0;
   std::size_t relocalise_candidates = 16;
+  // Even above relocalise_above, a winner at least this many steps under the median of all the
+  // nodes scored is a place, not noise: a static context (the robot waiting at the start), a
+  // moved camera or new lighting inflate every distance but keep the right node in front.
+  // Infinite: the absolute rule alone.
+  double lost_margin = std::numeric_limits<double>::infinity();
   // Hysteresis: a rival replaces the estimate at once when it scores at least switch_margin
   // steps below it, or after winning switch_after updates in a row.
   double switch_margin = 1.0;
   int switch_after = 3;
   // Candidates for localising a goal image: its k most similar nodes (embedding cosine).
   std::size_t goal_candidates = 16;
+  // Plus the nodes whose own images correlate best with the goal image (grey thumbnails).
+  std::size_t goal_lookalikes = 8;
 };
 
 struct Localization {
@@ -39,7 +47,8 @@ struct Localization {
   double best_distance = 0.0;
   bool switched = false;     // the estimate changed
   bool relocalised = false;  // the whole map was searched this update
-  bool lost = false;         // even the global search found nothing under relocalise_above
+  bool lost =
+      false;  // even the global search found nothing under relocalise_above, nor a clear winner
   std::vector<std::pair<NodeId, float>> scores;  // the nodes scored, with their distances
 };
 
@@ -74,7 +83,8 @@ class Localizer {
   Localization update(const std::vector<cv::Mat>& context);
 
   // The node from which an arbitrary goal image is predicted nearest: its most similar nodes by
-  // embedding, each scored by the model from the node's context to the goal.
+  // embedding and by their own images, each scored by the model from the node's context to the
+  // goal.
   GoalMatch localizeImage(const cv::Mat& goal);
 
   // The window an update would score now, nearest first.
@@ -83,6 +93,8 @@ class Localizer {
  private:
   std::vector<std::pair<NodeId, float>> score(const std::vector<cv::Mat>& context,
                                               const std::vector<NodeId>& nodes);
+  bool clearWinner(const std::vector<std::pair<NodeId, float>>& scores, double best) const;
+  std::vector<NodeId> lookalikeCandidates(const cv::Mat& image, std::size_t k);
   std::vector<NodeId> globalCandidates(const std::vector<float>& query, std::size_t k);
 
   const TopoMap& map_;

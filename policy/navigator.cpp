@@ -13,14 +13,24 @@ namespace gnm {
 // context a sim-trained model puts even the node the robot is at 12-15 steps away, so the
 // navigator relocalises (and finally gives up as lost) only when the whole window looks unrelated.
 constexpr double kRelocaliseAbove = 15.0;
+// With gnm_sim, the static context of a robot waiting at the start put the right node 2.8 steps
+// under the median of the 16 scored (15.9 against 18.7, office_1201), where the absolute rule
+// called it lost; views the map has never seen score alike (the unit test's case).
+constexpr double kLostMargin = 2.0;
+// Enough for any GNM head (the authors' predict 5); the blend uses as many as the model gave.
+constexpr std::size_t kTaughtWaypoints = 8;
 
-NavigatorOptions::NavigatorOptions() { localizer.relocalise_above = kRelocaliseAbove; }
+NavigatorOptions::NavigatorOptions() {
+  localizer.relocalise_above = kRelocaliseAbove;
+  localizer.lost_margin = kLostMargin;
+}
 
 NavigatorOptions NavigatorOptions::authors() {
   NavigatorOptions o;
   o.localizer.window_behind = 4;
   o.localizer.window_ahead = 4;
   o.localizer.relocalise_above = std::numeric_limits<double>::infinity();
+  o.localizer.lost_margin = std::numeric_limits<double>::infinity();
   o.localizer.switch_margin = 0.0;
   o.localizer.switch_after = 1;
   o.close_threshold = 3.0;
@@ -29,6 +39,9 @@ NavigatorOptions NavigatorOptions::authors() {
   o.subgoal_ahead = 0;
   o.progress_slack = 0.0;
   o.bearing_gain = 0.0;
+  o.taught_path_weight = 0.0;
+  o.max_step = 0.0;
+  o.bridge_lost = 0.0;
   return o;
 }
 
@@ -43,11 +56,16 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       options_(options),
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
+      tracker_(map, robot, options.taught),
       planner_(map),
       buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
   if (!(options_.close_threshold > 0) || !(options_.goal_threshold > 0))
     throw std::invalid_argument("Navigator: close and goal thresholds must be > 0");
+  if (!(options_.taught_path_weight >= 0 && options_.taught_path_weight <= 1))
+    throw std::invalid_argument("Navigator: taught_path_weight must be in [0, 1]");
+  if (!(options_.max_step >= 0) || !(options_.bridge_lost >= 0))
+    throw std::invalid_argument("Navigator: max_step and bridge_lost must be >= 0");
 }
 
 void Navigator::setGoal(NodeId goal) {
@@ -70,6 +88,7 @@ void Navigator::setPath(std::vector<NodeId> path) {
   anchor_arc_.reset();
   driven_ = 0;
   localizer_.setPath(path_);
+  tracker_.setPath(path_);
 }
 
 bool Navigator::gate(Localization& loc) {
@@ -128,6 +147,7 @@ void Navigator::reset() {
   localizer_.reset();
   setPath({});
   last_odometry_.reset();
+  since_fix_ = 0;
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -148,8 +168,11 @@ std::vector<NormalisedWaypoint> Navigator::toWaypoints(const GnmPrediction& p) c
 NavigatorStep Navigator::step(const Frame& frame) {
   if (goal_ < 0) throw std::logic_error("Navigator::step before a goal was set");
   NavigatorStep s;
-  if (last_odometry_)
-    driven_ += (frame.odometry.translation() - last_odometry_->translation()).norm();
+  if (last_odometry_) {
+    const double moved = (frame.odometry.translation() - last_odometry_->translation()).norm();
+    driven_ += moved;
+    since_fix_ += moved;
+  }
   last_odometry_ = frame.odometry;
   buffer_.push(frame);
   const auto context = buffer_.context();
@@ -164,11 +187,22 @@ NavigatorStep Navigator::step(const Frame& frame) {
   const Localization& loc = s.localization;
   if (!std::isfinite(loc.distance) && loc.node)
     throw ModelError("the model returned a non-finite distance while localising");
+  NodeId here = -1;
   if (loc.lost || !loc.node) {
-    s.lost = true;
-    return s;
+    const bool can_bridge = options_.taught_path_weight > 0 && tracker_.available() &&
+                            since_fix_ <= options_.bridge_lost;
+    const auto nearest = can_bridge ? tracker_.deadReckon(frame.odometry) : std::nullopt;
+    if (!nearest) {
+      s.lost = true;
+      return s;
+    }
+    s.bridged = true;
+    here = path_[*nearest];
+    localizer_.setEstimate(here);  // the window moves with the robot
+  } else {
+    since_fix_ = 0;
+    here = *loc.node;
   }
-  const NodeId here = *loc.node;
   if (std::find(path_.begin(), path_.end(), here) == path_.end()) {
     const auto planned = planner_.plan(here, goal_);
     if (!planned) {
@@ -182,8 +216,40 @@ NavigatorStep Navigator::step(const Frame& frame) {
   std::size_t i = std::find(path_.begin(), path_.end(), here) - path_.begin();
   s.remaining = path_.size() - 1 - i;
 
+  // The taught path: dead-reckon along it, correct the heading by the nearest node's image.
+  std::optional<TaughtPathStep> taught;
+  if (options_.taught_path_weight > 0 && tracker_.available()) {
+    if (const auto reference = tracker_.predict(i, frame.odometry)) {
+      if (const auto b =
+              bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
+        tracker_.correctHeading(*reference, b->bearing);
+        s.bearing = b->bearing;
+      }
+      taught = tracker_.propose(kTaughtWaypoints);
+    }
+  }
+  // The model's distance alone may end the run only where the taught path agrees it is near.
+  bool may_reach = true;
+  if (taught) {
+    s.taught_pose = tracker_.pose();
+    s.taught_remaining = taught->remaining;
+    // Reached by the taught geometry: at the path's end (within half a control period's travel)
+    // while the localiser agrees the robot is among the last nodes.
+    const double step_m = options_.max_step > 0
+                              ? std::min(options_.max_step, robot_.metresPerWaypointUnit())
+                              : robot_.metresPerWaypointUnit();
+    may_reach = taught->remaining <= std::max(0.5, 3 * step_m);
+    if (path_.back() == goal_ && i + 3 >= path_.size() &&
+        taught->remaining <= std::max(0.05, 0.5 * step_m)) {
+      s.reached = true;
+      s.subgoal = goal_;
+      s.subgoal_distance = loc.distance;
+      return s;
+    }
+  }
+
   // At the goal node: done, unless the goal is an image to close in on.
-  if (here == goal_ && goal_image_.empty() && loc.distance < options_.goal_threshold) {
+  if (may_reach && here == goal_ && goal_image_.empty() && loc.distance < options_.goal_threshold) {
     s.reached = true;
     s.subgoal = goal_;
     s.subgoal_distance = loc.distance;
@@ -196,13 +262,13 @@ NavigatorStep Navigator::step(const Frame& frame) {
     p = model_.predict(images, goal_image_);
     checkPrediction(p);
     s.subgoal_distance = p.distance;
-    if (p.distance < options_.goal_threshold) {
+    if (may_reach && p.distance < options_.goal_threshold) {
       s.reached = true;
       return s;
     }
   } else {
-    std::size_t target =
-        std::min(i + static_cast<std::size_t>(std::max(0, options_.subgoal_ahead)), path_.size() - 1);
+    std::size_t target = std::min(i + static_cast<std::size_t>(std::max(0, options_.subgoal_ahead)),
+                                  path_.size() - 1);
     if (options_.subgoal_ahead == 0 && loc.distance < options_.close_threshold &&
         target + 1 < path_.size())
       ++target;
@@ -217,13 +283,15 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.subgoal = path_[target];
     s.subgoal_distance = p.distance;
     target_image = images_.get(map_.node(path_[target]));
-    if (path_[target] == goal_ && goal_image_.empty() && p.distance < options_.goal_threshold) {
+    if (may_reach && path_[target] == goal_ && goal_image_.empty() &&
+        p.distance < options_.goal_threshold) {
       s.reached = true;
       return s;
     }
   }
   s.waypoints = toWaypoints(p);
-  if (options_.bearing_gain > 0 && !target_image.empty()) {
+  const double weight = taught ? options_.taught_path_weight : 0.0;
+  if (weight < 1 && options_.bearing_gain > 0 && !target_image.empty()) {
     if (const auto b = bearing_.estimate(images.back(), target_image)) {
       s.bearing = options_.bearing_gain * b->bearing;
       const double c = std::cos(*s.bearing), sn = std::sin(*s.bearing);
@@ -236,8 +304,51 @@ NavigatorStep Navigator::step(const Frame& frame) {
       }
     }
   }
-  s.command = controller_.compute(s.waypoints, robot_);
+  if (weight > 0) {
+    const std::size_t n = std::min(s.waypoints.size(), taught->waypoints.size());
+    s.waypoints.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      NormalisedWaypoint& w = s.waypoints[k];
+      const NormalisedWaypoint& t = taught->waypoints[k];
+      w.x = weight * t.x + (1 - weight) * w.x;
+      w.y = weight * t.y + (1 - weight) * w.y;
+      const double yaw = std::atan2(t.sin_yaw, t.cos_yaw) * weight +
+                         std::atan2(w.sin_yaw, w.cos_yaw) * (1 - weight);
+      w.cos_yaw = std::cos(yaw);
+      w.sin_yaw = std::sin(yaw);
+    }
+  }
+  s.command = capStep(unstall(controller_.compute(s.waypoints, robot_), s.waypoints));
   return s;
+}
+
+VelocityCommand Navigator::unstall(VelocityCommand command,
+                                   const std::vector<NormalisedWaypoint>& waypoints) const {
+  // A target behind the robot gives the authors' controller nothing to do (no reverse, no turn
+  // toward it): the robot would stand still until the time limit. Turn toward it in place.
+  constexpr double kStill = 1e-3;
+  if (std::abs(command.v) > kStill || std::abs(command.vy) > kStill ||
+      std::abs(command.w) > kStill || robot_.drive == DriveType::kAckermann || waypoints.empty())
+    return command;
+  const NormalisedWaypoint& far = waypoints.back();
+  if (std::hypot(far.x, far.y) * robot_.metresPerWaypointUnit() < kStill) return command;
+  const double heading = std::atan2(far.y, far.x);
+  VelocityCommand turn;
+  turn.w = std::clamp(heading * robot_.frame_rate / static_cast<double>(waypoints.size()),
+                      -robot_.max_w, robot_.max_w);
+  return turn;
+}
+
+VelocityCommand Navigator::capStep(VelocityCommand command) const {
+  if (options_.max_step <= 0) return command;
+  const double speed = std::hypot(command.v, command.vy);
+  const double cap = options_.max_step * robot_.frame_rate;
+  if (speed <= cap) return command;
+  const double scale = cap / speed;  // the same path, slower: curvature is kept
+  command.v *= scale;
+  command.vy *= scale;
+  command.w *= scale;
+  return command;
 }
 
 }  // namespace gnm

@@ -13,9 +13,10 @@
 #include "mapping/planner.h"
 #include "mapping/topo_map.h"
 #include "policy/navigator_model.h"
+#include "policy/taught_path.h"
+#include "policy/visual_bearing.h"
 #include "robots/controllers/waypoint_controller.h"
 #include "robots/robot.h"
-#include "policy/visual_bearing.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -46,6 +47,19 @@ struct NavigatorOptions {
   // waypoint head can be nearly blind to the goal (it learns to continue the context's motion);
   // the bearing keeps the robot on the taught heading while the model sets the pace.
   double bearing_gain = 1.0;
+  // Blend of the waypoints: this share from the taught path (TaughtPathTracker: the recorded
+  // odometry's shape and speed, replayed from the dead-reckoned pose), the rest from the GNM.
+  // Where the path has no recorded odometry the GNM's waypoints are used alone. 0: GNM only.
+  double taught_path_weight = 1.0;
+  TaughtPathOptions taught;
+  // At most this many metres per control period (0: no cap). The loop sees one frame a period;
+  // a robot that moves farther than this between frames outruns its own localisation (a Jackal
+  // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
+  double max_step = 0.25;
+  // While the localiser is lost, keep driving the taught path on odometry alone for up to this
+  // many metres since the last localised step (0: stop at once; the safety monitor counts the
+  // lost steps after that). Bridges short dropouts: glare, a passer-by, a moved camera.
+  double bridge_lost = 1.5;
 
   // The authors' deployment recipe (drive-any-robot navigate.py) as options, the baseline:
   // score the nodes from 4 behind to 4 ahead of the last estimate, the smallest predicted
@@ -64,11 +78,16 @@ struct NavigatorStep {
   std::vector<NormalisedWaypoint> waypoints;
   VelocityCommand command;  // the controller's, zero when reached, lost or without a path
   bool reached = false;
-  bool lost = false;          // the localiser found no node under its relocalise threshold
-  bool no_path = false;       // the estimate cannot reach the goal in the map
-  std::optional<double> bearing;  // rad, + left: the visual bearing applied, when one was found
-  bool replanned = false;     // a new path was planned this step
+  bool lost = false;     // the localiser found no node under its relocalise threshold
+  bool no_path = false;  // the estimate cannot reach the goal in the map
+  // rad, + left: the visual bearing measured (to the taught path's nearest node when tracking
+  // it, else to the subgoal, whose waypoints it turned), when one was found
+  std::optional<double> bearing;
+  std::optional<Pose2> taught_pose;  // the taught path tracker's pose, when it tracked
+  double taught_remaining = 0.0;     // metres along the taught path to its end, when tracked
+  bool replanned = false;            // a new path was planned this step
   bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
+  bool bridged = false;       // lost, but driving the taught path on odometry (bridge_lost)
   std::size_t remaining = 0;  // nodes left on the path after the estimate
 };
 
@@ -110,6 +129,9 @@ class Navigator {
   std::vector<NormalisedWaypoint> toWaypoints(const GnmPrediction& p) const;
   void setPath(std::vector<NodeId> path);
   bool gate(Localization& loc);
+  VelocityCommand capStep(VelocityCommand command) const;
+  VelocityCommand unstall(VelocityCommand command,
+                          const std::vector<NormalisedWaypoint>& waypoints) const;
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -119,6 +141,7 @@ class Navigator {
   NavigatorOptions options_;
   Localizer localizer_;
   VisualBearing bearing_;
+  TaughtPathTracker tracker_;
   Planner planner_;
   ContextBuffer buffer_;
   NodeId goal_ = -1;
@@ -128,6 +151,7 @@ class Navigator {
   // The progress gate: the path position it was anchored at, and odometry metres since.
   std::optional<double> anchor_arc_;
   double driven_ = 0;
+  double since_fix_ = 0;  // odometry metres since the last localised step
   std::optional<Pose2> last_odometry_;
 };
 

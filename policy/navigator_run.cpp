@@ -153,6 +153,10 @@ class Loop {
       rec.subgoal_distance = step.subgoal_distance;
       rec.remaining = step.remaining;
       rec.odometry = frame->odometry;
+      rec.bearing = step.bearing;
+      rec.taught_pose = step.taught_pose;
+      rec.taught_remaining = step.taught_remaining;
+      rec.bridged = step.bridged;
       rec.compute_ms = compute_ms;
 
       VelocityCommand cmd;

@@ -101,6 +101,12 @@ std::string RunLog::stepJson(const RunLogStep& s) {
   j.field("v", s.command.v).field("vy", s.command.vy).field("w", s.command.w);
   pose(j, "odom", s.odometry);
   if (s.true_pose) pose(j, "true_pose", *s.true_pose);
+  if (s.bearing) j.field("bearing", *s.bearing);
+  if (s.taught_pose) {
+    pose(j, "taught", *s.taught_pose);
+    j.field("taught_remaining", s.taught_remaining);
+  }
+  if (s.bridged) j.field("bridged", true);
   j.field("compute_ms", s.compute_ms).endObject();
   return j.str();
 }
@@ -202,6 +208,12 @@ RunLogData RunLog::read(const fs::path& dir) {
     s.command.w = n["w"].as<double>(0);
     if (n["odom"]) s.odometry = readPose(n["odom"], where + ": odom");
     if (n["true_pose"]) s.true_pose = readPose(n["true_pose"], where + ": true_pose");
+    if (n["bearing"]) s.bearing = n["bearing"].as<double>();
+    if (n["taught"]) {
+      s.taught_pose = readPose(n["taught"], where + ": taught");
+      s.taught_remaining = n["taught_remaining"].as<double>(0);
+    }
+    s.bridged = n["bridged"].as<bool>(false);
     s.compute_ms = n["compute_ms"].as<double>(0);
     d.steps.push_back(s);
   });

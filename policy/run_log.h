@@ -25,7 +25,10 @@ namespace gnm {
 //                  best_distance, relocalised, lost, subgoal (null: the goal image), subgoal_
 //                  distance, remaining, mode (driving|holding|recovering|stopped), v, vy, w (the
 //                  command sent), odom [x, y, yaw], true_pose [x, y, yaw] (simulator only, written
-//                  by the CLI for scoring and drawing; the navigator never sees it), compute_ms.
+//                  by the CLI for scoring and drawing; the navigator never sees it), bearing
+//                  (rad, when measured), taught [x, y, yaw] and taught_remaining (when the taught
+//                  path was tracked; its frame has the path's first node at the origin),
+//                  bridged (true while lost and driving the taught path on odometry), compute_ms.
 //   events.jsonl   one JSON object an event: t, kind, message.
 //   frames/        (optional) NNNNNN.png, the camera frame of each step, by seq.
 //
@@ -63,6 +66,10 @@ struct RunLogStep {
   VelocityCommand command;
   Pose2 odometry;
   std::optional<Pose2> true_pose;
+  std::optional<double> bearing;     // rad, + left: the visual bearing measured this step
+  std::optional<Pose2> taught_pose;  // the dead-reckoned pose on the taught path (path frame)
+  double taught_remaining = 0;       // metres along the taught path to its end
+  bool bridged = false;              // lost, driving the taught path on odometry
   double compute_ms = 0;
 };
 

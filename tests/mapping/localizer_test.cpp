@@ -131,6 +131,28 @@ TEST(Localizer, RelocalisesWhenKidnapped) {
   EXPECT_EQ(lost.node, b[12]);
 }
 
+TEST(Localizer, AClearWinnerAboveTheThresholdIsAPlaceWithALostMargin) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 20));
+  BiasedModel model;
+  for (int x = 0; x < 20; ++x) model.bias[{x, 0}] = 14.0f;  // a moved camera: all inflated
+  NodeEmbeddings emb(model, f.map, f.images);
+  LocalizerOptions absolute;
+  Localizer strict(f.map, f.images, model, emb, absolute);
+  strict.setEstimate(a[5]);
+  EXPECT_TRUE(strict.update(contextAt({7, 0, 0})).lost);
+
+  LocalizerOptions relative;
+  relative.lost_margin = 2.0;
+  Localizer loc(f.map, f.images, model, emb, relative);
+  loc.setEstimate(a[5]);
+  const auto r = loc.update(contextAt({7, 0, 0}));
+  EXPECT_FALSE(r.lost);
+  EXPECT_EQ(r.node, a[7]);
+  // Where the map has never been, nothing stands out: lost all the same.
+  EXPECT_TRUE(loc.update(contextAt({5, 30, 3})).lost);
+}
+
 TEST(Localizer, LocalisesAGoalImageAtTheNodeBeforeIt) {
   FakeMap f;
   const auto a = f.addTraversal(eastward(0, 0, 20, 2));  // nodes at even x

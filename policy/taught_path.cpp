@@ -1,0 +1,161 @@
+#include "policy/taught_path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gnm {
+namespace {
+constexpr double kMinSegment = 1e-3;  // m: shorter segments carry no direction
+constexpr long kSearchBehind = 5;     // nodes around the estimate searched when projecting
+constexpr long kSearchAhead = 8;
+}  // namespace
+
+TaughtPathTracker::TaughtPathTracker(const TopoMap& map, const RobotConfig& robot,
+                                     TaughtPathOptions options)
+    : map_(map), robot_(robot), options_(options) {}
+
+void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
+  pose_.reset();
+  last_odometry_.reset();
+  last_estimate_.reset();
+  heading_initialised_ = false;
+  nodes_.assign(path.size(), Pose2());
+  arc_.assign(path.size(), 0.0);
+  speed_.assign(path.size(), robot_.max_v);
+  available_ = !path.empty();
+  for (NodeId id : path) available_ = available_ && map_.node(id).odometry.has_value();
+  if (!available_) return;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const MapNode& a = map_.node(path[k - 1]);
+    const MapNode& b = map_.node(path[k]);
+    // Across a linked edge (another traversal) the two nodes are taken to be one place.
+    const bool same = a.traversal == b.traversal;
+    const Pose2 step = same ? a.odometry->relative(*b.odometry) : Pose2();
+    const double length = step.translation().norm();
+    // A path that runs a traversal backwards faces away from its images: not replayable.
+    if (same && length > kMinSegment && step.x() < 0) {
+      available_ = false;
+      return;
+    }
+    nodes_[k] = nodes_[k - 1] * step;
+    arc_[k] = arc_[k - 1] + length;
+    const double dt = std::abs(b.time - a.time);
+    if (same && dt > 1e-3 && length > kMinSegment) speed_[k] = std::min(robot_.max_v, length / dt);
+  }
+}
+
+double TaughtPathTracker::project(std::size_t near) const {
+  if (nodes_.size() < 2 || !pose_)
+    return arc_.empty() ? 0.0 : arc_[std::min(near, arc_.size() - 1)];
+  const long n = static_cast<long>(nodes_.size());
+  const long lo = std::max(1L, static_cast<long>(near) - kSearchBehind);
+  const long hi = std::min(n - 1, static_cast<long>(near) + kSearchAhead);
+  const Eigen::Vector2d p = pose_->translation();
+  double best_arc = arc_[near];
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (long k = lo; k <= hi; ++k) {
+    const Eigen::Vector2d a = nodes_[k - 1].translation(), b = nodes_[k].translation();
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double u =
+        len2 > kMinSegment * kMinSegment ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d2 = (a + u * ab - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_arc = arc_[k - 1] + u * (arc_[k] - arc_[k - 1]);
+    }
+  }
+  return best_arc;
+}
+
+Pose2 TaughtPathTracker::poseAt(double arc) const {
+  if (arc <= 0 || nodes_.size() == 1) return nodes_.front();
+  const auto it = std::lower_bound(arc_.begin(), arc_.end(), arc);
+  if (it == arc_.end()) return nodes_.back();
+  const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(it - arc_.begin()));
+  const double len = arc_[k] - arc_[k - 1];
+  const double u = len > kMinSegment ? std::clamp((arc - arc_[k - 1]) / len, 0.0, 1.0) : 1.0;
+  const Eigen::Vector2d t = (1 - u) * nodes_[k - 1].translation() + u * nodes_[k].translation();
+  const double yaw = nodes_[k - 1].yaw() + u * wrapAngle(nodes_[k].yaw() - nodes_[k - 1].yaw());
+  return Pose2(t.x(), t.y(), yaw);
+}
+
+double TaughtPathTracker::speedAt(double arc) const {
+  // The slowest taught segment within the next few metres, so the robot slows before a tight
+  // place as the operator did, not in it.
+  const double horizon = arc + 2.0 * robot_.max_v;
+  double v = robot_.max_v;
+  for (std::size_t k = 1; k < arc_.size(); ++k)
+    if (arc_[k] > arc && arc_[k - 1] < horizon) v = std::min(v, speed_[k]);
+  return std::max(v, options_.min_speed_fraction * robot_.max_v);
+}
+
+std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, const Pose2& odometry) {
+  if (!available_) return std::nullopt;
+  estimate = std::min(estimate, nodes_.size() - 1);
+  if (!pose_) {
+    pose_ = nodes_[estimate];
+  } else {
+    pose_ = *pose_ * last_odometry_->relative(odometry);
+    if (estimate != *last_estimate_) {
+      const Pose2 offset = nodes_[estimate].relative(*pose_);
+      if (offset.translation().norm() > options_.reanchor_distance) {
+        pose_ = nodes_[estimate];
+        heading_initialised_ = false;
+      } else {
+        pose_ = nodes_[estimate] *
+                Pose2(offset.x() * (1.0 - options_.along_gain), offset.y(), offset.yaw());
+      }
+    }
+  }
+  last_odometry_ = odometry;
+  last_estimate_ = estimate;
+  return nearestIndex(project(estimate));
+}
+
+std::optional<std::size_t> TaughtPathTracker::deadReckon(const Pose2& odometry) {
+  if (!available_ || !pose_ || !last_odometry_ || !last_estimate_) return std::nullopt;
+  pose_ = *pose_ * last_odometry_->relative(odometry);
+  last_odometry_ = odometry;
+  last_estimate_ = nearestIndex(project(*last_estimate_));
+  return last_estimate_;
+}
+
+std::size_t TaughtPathTracker::nearestIndex(double arc) const {
+  std::size_t nearest = 0;
+  for (std::size_t k = 1; k < arc_.size(); ++k)
+    if (std::abs(arc_[k] - arc) < std::abs(arc_[nearest] - arc)) nearest = k;
+  return nearest;
+}
+
+void TaughtPathTracker::correctHeading(std::size_t reference, double bearing) {
+  if (!pose_ || reference >= nodes_.size() || !std::isfinite(bearing)) return;
+  const double measured = nodes_[reference].yaw() - bearing;
+  const double innovation = wrapAngle(measured - pose_->yaw());
+  if (!heading_initialised_) {
+    pose_ = Pose2(pose_->x(), pose_->y(), measured);
+    heading_initialised_ = true;
+    return;
+  }
+  if (std::abs(innovation) > options_.max_heading_innovation) return;
+  pose_ = Pose2(pose_->x(), pose_->y(), pose_->yaw() + options_.heading_gain * innovation);
+}
+
+std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) const {
+  if (!available_ || !pose_ || !last_estimate_) return std::nullopt;
+  TaughtPathStep out;
+  const double a = project(*last_estimate_);
+  out.remaining = std::max(0.0, arc_.back() - a);
+  out.reference = nearestIndex(a);
+  const double step = speedAt(a) / robot_.frame_rate;
+  const double unit = robot_.metresPerWaypointUnit();
+  for (std::size_t m = 1; m <= count; ++m) {
+    const Pose2 target = pose_->relative(poseAt(std::min(a + m * step, arc_.back())));
+    out.waypoints.push_back(
+        {target.x() / unit, target.y() / unit, std::cos(target.yaw()), std::sin(target.yaw())});
+  }
+  return out;
+}
+
+}  // namespace gnm

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "core/pose.h"
+#include "mapping/topo_map.h"
+#include "robots/controllers/waypoint_controller.h"
+#include "robots/robot_config.h"
+
+namespace gnm {
+
+struct TaughtPathOptions {
+  // Share of the visual heading innovation (bearing to the reference node's image) taken each
+  // step; innovations larger than max_heading_innovation are taken as mismatches and ignored.
+  double heading_gain = 0.3;
+  double max_heading_innovation = 0.6;  // rad
+  // When the localiser moves the estimate along the path, this share of the along-track offset
+  // between the dead-reckoned pose and the new node is removed (the localiser is absolute but
+  // coarse, odometry is fine but drifts). A jump farther than reanchor_distance resets the pose.
+  double along_gain = 0.5;
+  double reanchor_distance = 1.0;  // m
+  // The taught speed is replayed, but never slower than this share of max_v.
+  double min_speed_fraction = 0.3;
+};
+
+// What the tracker proposes for one step.
+struct TaughtPathStep {
+  std::vector<NormalisedWaypoint> waypoints;  // along the taught path, one control period apart
+  double remaining = 0;       // metres along the taught path from the robot to the path's end
+  std::size_t reference = 0;  // the path index nearest the robot, whose image corrects heading
+};
+
+// Replays the taught traversal's geometry: the nodes' recorded odometry (never ground truth)
+// gives the path's shape and the operator's speed; the robot's pose along it is dead-reckoned
+// from its own odometry, nudged along-track when the localiser moves the estimate, and its
+// heading is corrected by the visual bearing to the nearest node's image (bearing-only teach and
+// repeat, which converges laterally because near features shift with offset). The waypoints it
+// proposes have the model's format, so they blend with the GNM's and go to the same controller.
+// Nodes joined by a linked edge (another traversal) are taken to be at the same pose.
+class TaughtPathTracker {
+ public:
+  TaughtPathTracker(const TopoMap& map, const RobotConfig& robot, TaughtPathOptions options = {});
+
+  // A new path: forgets the pose. Paths with a node lacking odometry are not tracked.
+  void setPath(const std::vector<NodeId>& path);
+  bool available() const { return available_; }
+
+  // Dead-reckons with the robot's odometry and moves toward the localiser's estimate (index
+  // into the path); returns the path index whose image should correct the heading.
+  std::optional<std::size_t> predict(std::size_t estimate, const Pose2& odometry);
+  // Dead-reckons alone, while the localiser has nothing to say; returns the path index nearest
+  // the robot (which the next predict() takes as the last estimate).
+  std::optional<std::size_t> deadReckon(const Pose2& odometry);
+  // `bearing`: rad, + left, the turn that faces the robot the way path[reference]'s image faces.
+  void correctHeading(std::size_t reference, double bearing);
+  // The waypoints (count of them) from the robot's current pose; nullopt when not available.
+  std::optional<TaughtPathStep> propose(std::size_t count) const;
+
+  // The robot's pose in the path frame (path[0]'s recorded pose at the origin), when tracking.
+  std::optional<Pose2> pose() const { return pose_; }
+
+ private:
+  double speedAt(double arc) const;
+  Pose2 poseAt(double arc) const;
+  double project(std::size_t near) const;
+  std::size_t nearestIndex(double arc) const;
+
+  const TopoMap& map_;
+  RobotConfig robot_;
+  TaughtPathOptions options_;
+  bool available_ = false;
+  std::vector<Pose2> nodes_;   // the path's nodes in the path frame
+  std::vector<double> arc_;    // metres along the path to each node
+  std::vector<double> speed_;  // taught speed on the segment ending at each node (m/s)
+  std::optional<Pose2> pose_;
+  std::optional<Pose2> last_odometry_;
+  std::optional<std::size_t> last_estimate_;
+  bool heading_initialised_ = false;
+};
+
+}  // namespace gnm
