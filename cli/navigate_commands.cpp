@@ -76,6 +76,7 @@ struct NavigateArgs {
   std::string map, robot, node, name, image, world, start, model, log;
   double time_limit = 300;
   double close_threshold = 3.0, goal_threshold = 3.0;
+  double taught_weight = 1.0;
   int lost_steps = 8;
   bool json = false, log_frames = false, realtime = false, allow_collisions = false;
   std::uint64_t seed = 1;
@@ -135,6 +136,8 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   if (!(o.close_threshold > 0) || !(o.goal_threshold > 0))
     throw InputError("--close-threshold/--goal-threshold: expected a number of steps > 0");
   if (o.lost_steps < 1) throw InputError("--lost-steps: expected a number >= 1");
+  if (!(o.taught_weight >= 0 && o.taught_weight <= 1))
+    throw InputError("--taught-weight: expected a share in [0, 1]");
   if (o.world.empty() && !o.start.empty())
     throw InputError("--start needs --sim (a real robot starts where it stands)");
   GoalSpec goal;
@@ -147,6 +150,7 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   NavigatorOptions nopt;
   nopt.close_threshold = o.close_threshold;
   nopt.goal_threshold = o.goal_threshold;
+  nopt.taught_path_weight = o.taught_weight;
   NavigatorSetup setup(o.map, o.model, robot, nopt);
   setup.checkGoal(goal);
 
@@ -387,6 +391,10 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
       ->capture_default_str();
   cmd->add_option("--goal-threshold", o->goal_threshold,
                   "Reached when localised at the goal nearer than this many steps")
+      ->capture_default_str();
+  cmd->add_option("--taught-weight", o->taught_weight,
+                  "Share of the waypoints from the taught path (the map's recorded odometry, "
+                  "replayed); the rest from the GNM. 0: the GNM's waypoints alone")
       ->capture_default_str();
   cmd->add_option("--lost-steps", o->lost_steps, "Steps lost before the recovery motion starts")
       ->capture_default_str();

@@ -11,6 +11,10 @@
 #include "mapping/node_context.h"
 
 namespace gnm {
+namespace {
+constexpr double kSameImageMeanAbs =
+    0.25;  // grey levels a pixel: the same pixels, not a look-alike
+}  // namespace
 
 Localizer::Localizer(const TopoMap& map, NodeImages& images, DistanceModel& model,
                      NodeEmbeddings& embeddings, LocalizerOptions options)
@@ -153,13 +157,27 @@ Localization Localizer::update(const std::vector<cv::Mat>& context) {
 
   if (poor) {
     result.lost = best->second > options_.relocalise_above && !clearWinner(scores, best->second);
-    // A good global winner replaces a window that was plainly wrong; when lost, the estimate
-    // stays (or becomes the best guess, when there was none).
-    if (!result.lost || !estimate_) {
-      result.switched = estimate_ != best->first;
+    // A good global winner replaces a window that was plainly wrong once it has won
+    // switch_after updates in a row (places that look alike win one update, not several); when
+    // lost, the estimate stays (or becomes the best guess, when there was none).
+    if (!estimate_ || best->first == *estimate_) {
+      result.switched = !estimate_;
       estimate_ = best->first;
       challenger_.reset();
       challenger_wins_ = 0;
+    } else if (!result.lost) {
+      if (challenger_ == best->first) {
+        ++challenger_wins_;
+      } else {
+        challenger_ = best->first;
+        challenger_wins_ = 1;
+      }
+      if (challenger_wins_ >= options_.switch_after) {
+        estimate_ = best->first;
+        result.switched = true;
+        challenger_.reset();
+        challenger_wins_ = 0;
+      }
     }
   } else if (best->first == *estimate_) {
     challenger_.reset();
@@ -242,6 +260,19 @@ GoalMatch Localizer::localizeImage(const cv::Mat& goal) {
     if (d[0] < match.distance) {
       match.distance = d[0];
       match.node = id;
+    }
+  }
+  // A goal that is a node's own image (a frame picked from the map, its pixels unchanged) is that
+  // node: the model's distance from a node to its own image is not reliably its smallest.
+  for (NodeId id : candidates) {
+    const cv::Mat image = images_.get(map_.node(id));
+    if (image.size() != goal.size() || image.type() != goal.type()) continue;
+    const double mean_abs =
+        cv::norm(image, goal, cv::NORM_L1) / static_cast<double>(image.total() * image.channels());
+    if (mean_abs < kSameImageMeanAbs) {
+      match.node = id;
+      match.distance = 0.0;
+      break;
     }
   }
   return match;

@@ -64,9 +64,9 @@ struct GoalMatch {
 // one is set) with one batched DistanceModel::distances() call. When the best window score is
 // above relocalise_above, or there is no estimate yet, it relocalises globally: the context's
 // embedding picks the relocalise_candidates most similar nodes, the model scores them, and a
-// good global winner replaces the estimate at once. Otherwise the estimate only moves to a rival
-// that beats it by switch_margin or wins switch_after updates in a row, so it does not flicker
-// between near-equal nodes while the robot stands still.
+// good global winner replaces the estimate after switch_after wins in a row. Otherwise the estimate
+// only moves to a rival that beats it by switch_margin or wins switch_after updates in a row, so it
+// does not flicker between near-equal nodes while the robot stands still.
 class Localizer {
  public:
   Localizer(const TopoMap& map, NodeImages& images, DistanceModel& model,

@@ -9,6 +9,7 @@ namespace {
 constexpr double kMinSegment = 1e-3;  // m: shorter segments carry no direction
 constexpr long kSearchBehind = 5;     // nodes around the estimate searched when projecting
 constexpr long kSearchAhead = 8;
+constexpr double kMinLocalisationSd = 0.05;  // m
 }  // namespace
 
 TaughtPathTracker::TaughtPathTracker(const TopoMap& map, const RobotConfig& robot,
@@ -95,28 +96,58 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
   if (!available_) return std::nullopt;
   estimate = std::min(estimate, nodes_.size() - 1);
   if (!pose_) {
-    pose_ = nodes_[estimate];
+    pose_ = localisedAt(estimate);
+    along_variance_ = localisationVariance(estimate);
   } else {
-    pose_ = *pose_ * last_odometry_->relative(odometry);
-    if (estimate != *last_estimate_) {
-      const Pose2 offset = nodes_[estimate].relative(*pose_);
-      if (offset.translation().norm() > options_.reanchor_distance) {
-        pose_ = nodes_[estimate];
+    const Pose2 step = last_odometry_->relative(odometry);
+    pose_ = *pose_ * step;
+    along_variance_ +=
+        options_.odometry_noise * options_.odometry_noise * step.translation().norm();
+    // Only a step forward corrects: the controller never drives the path backwards, so an
+    // estimate that falls back is the localiser's noise or a look-alike (a kidnapped robot's
+    // estimate leaves the path, and a new path resets the tracker).
+    if (estimate > *last_estimate_) {
+      const Pose2 measured = localisedAt(estimate);
+      const Pose2 offset = measured.relative(*pose_);
+      const double r = localisationVariance(estimate);
+      const double distance = offset.translation().norm();
+      if (distance > options_.reanchor_distance &&
+          distance > 3.0 * std::sqrt(along_variance_ + r)) {
+        pose_ = measured;
+        along_variance_ = r;
         heading_initialised_ = false;
       } else {
-        pose_ = nodes_[estimate] *
-                Pose2(offset.x() * (1.0 - options_.along_gain), offset.y(), offset.yaw());
+        const double gain = along_variance_ / (along_variance_ + r);
+        pose_ = measured * Pose2(offset.x() * (1.0 - gain), offset.y(), offset.yaw());
+        along_variance_ *= 1.0 - gain;
       }
     }
   }
   last_odometry_ = odometry;
-  last_estimate_ = estimate;
-  return nearestIndex(project(estimate));
+  last_estimate_ = last_estimate_ ? std::max(estimate, *last_estimate_) : estimate;
+  return nearestIndex(project(*last_estimate_));
+}
+
+Pose2 TaughtPathTracker::localisedAt(std::size_t index) const {
+  // The GNM learns distances to goals ahead only (training goals are later frames), so the node
+  // it scores nearest is the first one ahead: the robot is between it and the one before.
+  if (index > 0) return poseAt(0.5 * (arc_[index - 1] + arc_[index]));
+  if (nodes_.size() < 2) return nodes_.front();
+  return nodes_.front() * Pose2(-0.5 * arc_[1], 0, 0);
+}
+
+double TaughtPathTracker::localisationVariance(std::size_t index) const {
+  // Uniform over the segment before the node (or half a spacing behind the first), with a
+  // floor for the map's own odometry error.
+  const double span = index > 0 ? arc_[index] - arc_[index - 1] : (arc_.size() > 1 ? arc_[1] : 0);
+  return span * span / 12.0 + kMinLocalisationSd * kMinLocalisationSd;
 }
 
 std::optional<std::size_t> TaughtPathTracker::deadReckon(const Pose2& odometry) {
   if (!available_ || !pose_ || !last_odometry_ || !last_estimate_) return std::nullopt;
-  pose_ = *pose_ * last_odometry_->relative(odometry);
+  const Pose2 step = last_odometry_->relative(odometry);
+  pose_ = *pose_ * step;
+  along_variance_ += options_.odometry_noise * options_.odometry_noise * step.translation().norm();
   last_odometry_ = odometry;
   last_estimate_ = nearestIndex(project(*last_estimate_));
   return last_estimate_;

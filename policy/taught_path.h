@@ -16,10 +16,12 @@ struct TaughtPathOptions {
   // step; innovations larger than max_heading_innovation are taken as mismatches and ignored.
   double heading_gain = 0.3;
   double max_heading_innovation = 0.6;  // rad
-  // When the localiser moves the estimate along the path, this share of the along-track offset
-  // between the dead-reckoned pose and the new node is removed (the localiser is absolute but
-  // coarse, odometry is fine but drifts). A jump farther than reanchor_distance resets the pose.
-  double along_gain = 0.5;
+  // Along the path the pose is a one-dimensional Kalman filter: odometry drifts by
+  // odometry_noise metres per square-root metre driven; a step forward of the localiser's
+  // estimate puts the robot halfway to the node before it, uniformly uncertain over that
+  // segment (sparse maps correct little, dense ones much). An innovation beyond
+  // reanchor_distance and three standard deviations resets the pose to the localiser's.
+  double odometry_noise = 0.1;
   double reanchor_distance = 1.0;  // m
   // The taught speed is replayed, but never slower than this share of max_v.
   double min_speed_fraction = 0.3;
@@ -65,6 +67,8 @@ class TaughtPathTracker {
   double speedAt(double arc) const;
   Pose2 poseAt(double arc) const;
   double project(std::size_t near) const;
+  Pose2 localisedAt(std::size_t index) const;
+  double localisationVariance(std::size_t index) const;
   std::size_t nearestIndex(double arc) const;
 
   const TopoMap& map_;
@@ -77,6 +81,7 @@ class TaughtPathTracker {
   std::optional<Pose2> pose_;
   std::optional<Pose2> last_odometry_;
   std::optional<std::size_t> last_estimate_;
+  double along_variance_ = 0;  // m^2, of the pose along the path
   bool heading_initialised_ = false;
 };
 

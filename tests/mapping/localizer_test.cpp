@@ -121,6 +121,13 @@ TEST(Localizer, RelocalisesWhenKidnapped) {
   NodeEmbeddings emb(model, f.map, f.images);
   Localizer loc(f.map, f.images, model, emb);
   loc.setEstimate(a[3]);
+  // A global winner must win switch_after (3) updates in a row: a look-alike wins one.
+  const auto first = loc.update(contextAt({30, 12, 1}));
+  EXPECT_TRUE(first.relocalised);
+  EXPECT_FALSE(first.lost);
+  EXPECT_FALSE(first.switched);
+  EXPECT_EQ(first.node, a[3]);
+  loc.update(contextAt({30, 12, 1}));
   const auto r = loc.update(contextAt({30, 12, 1}));
   EXPECT_TRUE(r.relocalised);
   EXPECT_TRUE(r.switched);
@@ -146,8 +153,11 @@ TEST(Localizer, AClearWinnerAboveTheThresholdIsAPlaceWithALostMargin) {
   relative.lost_margin = 2.0;
   Localizer loc(f.map, f.images, model, emb, relative);
   loc.setEstimate(a[5]);
-  const auto r = loc.update(contextAt({7, 0, 0}));
-  EXPECT_FALSE(r.lost);
+  Localization r;
+  for (int k = 0; k < 3; ++k) {
+    r = loc.update(contextAt({7, 0, 0}));
+    EXPECT_FALSE(r.lost);
+  }
   EXPECT_EQ(r.node, a[7]);
   // Where the map has never been, nothing stands out: lost all the same.
   EXPECT_TRUE(loc.update(contextAt({5, 30, 3})).lost);
@@ -164,6 +174,10 @@ TEST(Localizer, LocalisesAGoalImageAtTheNodeBeforeIt) {
   EXPECT_EQ(g.node, a[6]);  // x = 12, one step short of 13
   EXPECT_FLOAT_EQ(g.distance, 1.0f);
   EXPECT_EQ(loc.localizeImage(placeImage({30, 8, 1})).node, b[4]);
+  // A node's own image is that node, whatever the model says.
+  const GoalMatch own = loc.localizeImage(placeImage({12, 0, 0}));
+  EXPECT_EQ(own.node, a[6]);
+  EXPECT_EQ(own.distance, 0.0);
 }
 
 TEST(Localizer, AModelWithoutEmbeddingsRelocalisesByScoringEveryNode) {

@@ -45,26 +45,34 @@ TEST(TaughtPath, ReplaysTheTaughtSpeedAlongTheTaughtLine) {
   TaughtPathTracker tracker(map, robot());
   tracker.setPath(idsOf(map));
   ASSERT_TRUE(tracker.available());
-  ASSERT_TRUE(tracker.predict(0, Pose2()).has_value());
+  ASSERT_TRUE(tracker.predict(1, Pose2()).has_value());
+  // Localised at node 1: the robot is taken to be halfway from node 0 to it (the model scores
+  // the first node ahead nearest).
+  EXPECT_NEAR(tracker.pose()->x(), 0.1, 1e-9);
   const auto step = tracker.propose(5);
   ASSERT_TRUE(step.has_value());
-  EXPECT_NEAR(step->remaining, 2.0, 1e-9);
+  EXPECT_NEAR(step->remaining, 1.9, 1e-9);
   ASSERT_EQ(step->waypoints.size(), 5u);
   // 0.2 m/s taught at 4 Hz: 0.05 m a period, in units of max_v / frame_rate = 0.1 m.
   for (std::size_t m = 0; m < 5; ++m) {
     EXPECT_NEAR(step->waypoints[m].x, 0.5 * static_cast<double>(m + 1), 1e-9);
     EXPECT_NEAR(step->waypoints[m].y, 0.0, 1e-9);
   }
+  // At the first node there is none before it: half a spacing behind it.
+  TaughtPathTracker first(map, robot());
+  first.setPath(idsOf(map));
+  first.predict(0, Pose2());
+  EXPECT_NEAR(first.pose()->x(), -0.1, 1e-9);
 }
 
 TEST(TaughtPath, OdometryCarriesThePoseAndTheWaypointsLeadBackToTheLine) {
   const TopoMap map = straightMap(11);
   TaughtPathTracker tracker(map, robot());
   tracker.setPath(idsOf(map));
-  tracker.predict(0, Pose2(5, 5, 1.0));  // odometry has its own origin
-  // 0.45 m forward and 0.1 m to the left, in the odometry frame.
-  const Pose2 moved = Pose2(5, 5, 1.0) * Pose2(0.45, 0.1, 0);
-  tracker.predict(0, moved);
+  tracker.predict(1, Pose2(5, 5, 1.0));  // odometry has its own origin; the pose starts at 0.1
+  // 0.35 m forward and 0.1 m to the left, in the odometry frame.
+  const Pose2 moved = Pose2(5, 5, 1.0) * Pose2(0.35, 0.1, 0);
+  tracker.predict(1, moved);
   const auto step = tracker.propose(5);
   ASSERT_TRUE(step.has_value());
   EXPECT_NEAR(step->remaining, 1.55, 1e-9);
@@ -76,7 +84,7 @@ TEST(TaughtPath, TheVisualBearingSetsThenNudgesTheHeading) {
   const TopoMap map = straightMap(11);
   TaughtPathTracker tracker(map, robot());
   tracker.setPath(idsOf(map));
-  tracker.predict(0, Pose2());
+  tracker.predict(1, Pose2());
   // The node's image says: turn 0.2 rad left to face the way it faces.
   tracker.correctHeading(0, 0.2);
   EXPECT_NEAR(tracker.pose()->yaw(), -0.2, 1e-9);
@@ -89,27 +97,60 @@ TEST(TaughtPath, TheVisualBearingSetsThenNudgesTheHeading) {
   EXPECT_NEAR(tracker.pose()->yaw(), -0.14, 1e-9);
 }
 
-TEST(TaughtPath, ALocaliserStepPullsHalfTheAlongTrackOffset) {
+// Nodes `spacing` apart along x, at 0.2 m/s.
+TopoMap spacedMap(int nodes, double spacing) {
+  TopoMap map;
+  for (int k = 0; k < nodes; ++k) {
+    MapNode n;
+    n.id = k;
+    n.image = "images/" + std::to_string(k) + ".png";
+    n.time = k * spacing / 0.2;
+    n.odometry = Pose2(spacing * k, 0, 0);
+    map.addNode(n);
+  }
+  return map;
+}
+
+TEST(TaughtPath, ALocaliserStepCorrectsByHowSharpTheMapIs) {
+  // Eight steps where odometry and the localiser agree, then a 0.4 m disagreement: a dense map
+  // (0.2 m between nodes) says where the robot is within 0.1 m and wins much of it, a sparse
+  // one (2 m) within a metre and wins little.
+  auto share = [](double spacing, std::size_t jump, double last_move) {
+    const TopoMap map = spacedMap(30, spacing);
+    TaughtPathTracker tracker(map, robot());
+    tracker.setPath(idsOf(map));
+    double odometry = 0;
+    std::size_t estimate = 1;
+    tracker.predict(estimate, Pose2());
+    for (int k = 0; k < 8; ++k) tracker.predict(++estimate, Pose2(odometry += spacing, 0, 0));
+    const double before = tracker.pose()->x() + last_move;
+    tracker.predict(estimate + jump, Pose2(odometry + last_move, 0, 0));
+    return (tracker.pose()->x() - before) / 0.4;
+  };
+  const double dense = share(0.2, 3, 0.2);   // the localiser 0.6 m on, odometry 0.2 m
+  const double sparse = share(2.0, 1, 1.6);  // the localiser 2 m on, odometry 1.6 m
+  EXPECT_GT(dense, 0.3);
+  EXPECT_LT(dense, 1.0);
+  EXPECT_GT(sparse, 0.0);
+  EXPECT_LT(sparse, 0.7 * dense);  // about 0.21 against 0.44
+}
+
+TEST(TaughtPath, AnEstimateThatFallsBackChangesNothing) {
   const TopoMap map = straightMap(11);
   TaughtPathTracker tracker(map, robot());
   tracker.setPath(idsOf(map));
-  tracker.predict(0, Pose2());
-  tracker.predict(0, Pose2(0.2, 0, 0));
-  // The localiser says node 3 (0.6 m) while odometry says 0.2 m: halfway, 0.4 m.
-  tracker.predict(3, Pose2(0.2, 0, 0));
-  EXPECT_NEAR(tracker.pose()->x(), 0.4, 1e-9);
-  // Farther than reanchor_distance: the localiser wins outright.
-  tracker.predict(10, Pose2(0.2, 0, 0));
-  EXPECT_NEAR(tracker.pose()->x(), 2.0, 1e-9);
+  tracker.predict(4, Pose2());  // at 0.7 m
+  tracker.predict(2, Pose2(0.1, 0, 0));
+  EXPECT_NEAR(tracker.pose()->x(), 0.8, 1e-9);
 }
 
 TEST(TaughtPath, DeadReckoningFollowsTheRobotAlongThePath) {
   const TopoMap map = straightMap(21);
   TaughtPathTracker tracker(map, robot());
   tracker.setPath(idsOf(map));
-  tracker.predict(0, Pose2());
+  tracker.predict(1, Pose2());  // at 0.1 m
   std::optional<std::size_t> nearest;
-  for (int k = 1; k <= 30; ++k) nearest = tracker.deadReckon(Pose2(0.1 * k, 0, 0));
+  for (int k = 1; k <= 29; ++k) nearest = tracker.deadReckon(Pose2(0.1 * k, 0, 0));
   ASSERT_TRUE(nearest.has_value());
   EXPECT_EQ(*nearest, 15u);  // 3 m along: beyond the window around the first estimate
   EXPECT_NEAR(tracker.propose(5)->remaining, 1.0, 1e-9);
@@ -147,8 +188,8 @@ TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
   TaughtPathTracker tracker(map, robot());
   tracker.setPath({0, 1, 2, 10, 11, 12});
   ASSERT_TRUE(tracker.available());
-  tracker.predict(0, Pose2());
-  EXPECT_NEAR(tracker.propose(5)->remaining, 0.8, 1e-9);  // 0.4 + 0 (the link) + 0.4
+  tracker.predict(1, Pose2());                            // halfway to node 1: 0.1 m along
+  EXPECT_NEAR(tracker.propose(5)->remaining, 0.7, 1e-9);  // 0.3 + 0 (the link) + 0.4
 }
 
 }  // namespace
