@@ -15,7 +15,8 @@ namespace gnm {
 //   world: office.ot          # optional, the world it was planned in (informational)
 //   robot: locobot            # optional, the robot it was planned for (informational)
 //   start: [1.0, 2.0, 0.0]    # optional start pose: world x, y (m), yaw (rad, from +x)
-//   speed: 0.2                # optional, m/s; default the robot's max_v
+//   speed: 0.2                # optional, m/s; default the robot's max_v, and at most half the
+//                             # lookahead a frame (faster, pure pursuit orbits the path)
 //   lookahead: 0.6            # optional, m, pure pursuit lookahead (default 0.6)
 //   goal_tolerance: 0.25      # optional, m, done this close to the last waypoint (default 0.25)
 //   waypoints:                # world x, y in metres, in driving order (at least 2)
