@@ -4,7 +4,7 @@
 #
 #   gnm eval examples/eval/degradations.yaml --out runs/degradations
 #
-# Runtime: 48 episodes in 218 s on the 2-core VM shared with a test run (2026-12-13).
+# Runtime: 48 episodes in 118 s on the 2-core VM, otherwise idle (2026-12-13, session 3).
 format: gnm-eval/1
 description: degradations on LoCoBot and Vizbot in held-out worlds
 model: ../models/gnm_sim.yaml

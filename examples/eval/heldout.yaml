@@ -6,7 +6,7 @@
 #
 #   gnm eval examples/eval/heldout.yaml --out runs/heldout
 #
-# Runtime: 40 episodes in 117 s on the 2-core VM shared with a test run (2026-12-13).
+# Runtime: 40 episodes in 110 s on the 2-core VM, otherwise idle (2026-12-13, session 3).
 format: gnm-eval/1
 description: held-out worlds of five styles
 model: ../models/gnm_sim.yaml

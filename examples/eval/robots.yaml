@@ -3,7 +3,7 @@
 #
 #   gnm eval examples/eval/robots.yaml --out runs/robots
 #
-# Runtime: 48 episodes in 192 s on the 2-core VM shared with a test run (2026-12-13).
+# Runtime: 48 episodes in 97 s on the 2-core VM, otherwise idle (2026-12-13, session 3).
 format: gnm-eval/1
 description: the four deployment robots on held-out worlds
 model: ../models/gnm_sim.yaml
