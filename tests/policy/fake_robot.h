@@ -36,7 +36,7 @@ class FakeRobot : public Robot {
       events_.push_back({RobotEvent::Kind::kFault, clock_.t, "bridge exited"});
       throw RobotFault("the bridge exited");
     }
-    if (!frames_on || (frames_until >= 0 && frames_sent >= frames_until)) {
+    if (!frames_on || (frames_until >= 0 && static_cast<long>(frames_sent) >= frames_until)) {
       clock_.t += timeout_s;
       return std::nullopt;
     }
