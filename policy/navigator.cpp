@@ -42,6 +42,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.taught_path_weight = 0.0;
   o.max_step = 0.0;
   o.bridge_lost = 0.0;
+  o.verify_matches = 0;
   return o;
 }
 
@@ -57,6 +58,7 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
       tracker_(map, robot, options.taught),
+      verifier_(bearing_, options.verify_matches),
       planner_(map),
       buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
@@ -183,6 +185,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   for (const Frame& f : *context) images.push_back(f.image);
 
   s.localization = localizer_.update(images);
+  s.verified = verifyPlace(images.back(), s.localization);
   s.gated = gate(s.localization);
   const Localization& loc = s.localization;
   if (!std::isfinite(loc.distance) && loc.node)
@@ -337,6 +340,21 @@ VelocityCommand Navigator::unstall(VelocityCommand command,
   turn.w = std::clamp(heading * robot_.frame_rate / static_cast<double>(waypoints.size()),
                       -robot_.max_w, robot_.max_w);
   return turn;
+}
+
+bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {
+  if (!loc.relocalised) return false;
+  std::vector<std::pair<NodeId, cv::Mat>> candidates;
+  candidates.reserve(loc.scores.size());
+  for (const auto& [id, d] : loc.scores) candidates.emplace_back(id, images_.get(map_.node(id)));
+  const auto place = verifier_.verify(frame, candidates);
+  if (!place || (loc.node == *place && !loc.lost)) return false;
+  localizer_.setEstimate(*place);
+  loc.node = place;
+  loc.lost = false;
+  for (const auto& [n, d] : loc.scores)
+    if (n == *place) loc.distance = d;
+  return true;
 }
 
 VelocityCommand Navigator::capStep(VelocityCommand command) const {

@@ -13,6 +13,7 @@
 #include "mapping/planner.h"
 #include "mapping/topo_map.h"
 #include "policy/navigator_model.h"
+#include "policy/place_verifier.h"
 #include "policy/taught_path.h"
 #include "policy/visual_bearing.h"
 #include "robots/controllers/waypoint_controller.h"
@@ -60,6 +61,10 @@ struct NavigatorOptions {
   // many metres since the last localised step (0: stop at once; the safety monitor counts the
   // lost steps after that). Bridges short dropouts: glare, a passer-by, a moved camera.
   double bridge_lost = 1.5;
+  // When the window looked wrong and the whole map was searched, the nodes scored are checked by
+  // feature matches against the current frame (PlaceVerifier): one with at least this many, and
+  // 1.5 times the median candidate's, is taken over the model's pick, lost or not; 0: off.
+  int verify_matches = 30;
 
   // The authors' deployment recipe (drive-any-robot navigate.py) as options, the baseline:
   // score the nodes from 4 behind to 4 ahead of the last estimate, the smallest predicted
@@ -88,6 +93,7 @@ struct NavigatorStep {
   bool replanned = false;            // a new path was planned this step
   bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
   bool bridged = false;       // lost, but driving the taught path on odometry (bridge_lost)
+  bool verified = false;      // feature matches overruled the model's place (verify_matches)
   std::size_t remaining = 0;  // nodes left on the path after the estimate
 };
 
@@ -130,6 +136,7 @@ class Navigator {
   void setPath(std::vector<NodeId> path);
   bool gate(Localization& loc);
   VelocityCommand capStep(VelocityCommand command) const;
+  bool verifyPlace(const cv::Mat& frame, Localization& loc);
   VelocityCommand unstall(VelocityCommand command,
                           const std::vector<NormalisedWaypoint>& waypoints) const;
 
@@ -142,6 +149,7 @@ class Navigator {
   Localizer localizer_;
   VisualBearing bearing_;
   TaughtPathTracker tracker_;
+  PlaceVerifier verifier_;
   Planner planner_;
   ContextBuffer buffer_;
   NodeId goal_ = -1;

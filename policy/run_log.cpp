@@ -107,6 +107,7 @@ std::string RunLog::stepJson(const RunLogStep& s) {
     j.field("taught_remaining", s.taught_remaining);
   }
   if (s.bridged) j.field("bridged", true);
+  if (s.verified) j.field("verified", true);
   j.field("compute_ms", s.compute_ms).endObject();
   return j.str();
 }
@@ -214,6 +215,7 @@ RunLogData RunLog::read(const fs::path& dir) {
       s.taught_remaining = n["taught_remaining"].as<double>(0);
     }
     s.bridged = n["bridged"].as<bool>(false);
+    s.verified = n["verified"].as<bool>(false);
     s.compute_ms = n["compute_ms"].as<double>(0);
     d.steps.push_back(s);
   });
