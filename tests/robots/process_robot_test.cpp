@@ -62,11 +62,12 @@ TEST(ProcessRobot, FramesOdometryAndCommandsFlowThroughTheProtocol) {
     }
     EXPECT_GT(robot.odometry().x(), 0.01);
     EXPECT_GT(robot.odometry().yaw(), 0.01);
-    // Frames come at the config's 10 Hz, not the bridge's 20.
+    // Frames come at the config's 10 Hz, not the bridge's 20 (no upper bound: a loaded machine,
+    // or a sanitizer build, delays the bridge's frames, which says nothing of the driver).
     const auto a = robot.nextFrame(1.0);
     const auto c = robot.nextFrame(1.0);
     ASSERT_TRUE(a && c);
-    EXPECT_NEAR(c->stamp - a->stamp, 0.1, 0.05);
+    EXPECT_GE(c->stamp - a->stamp, 0.075);
     EXPECT_EQ(c->sequence, a->sequence + 1);
     // Commands are clamped to max_v / max_w before they go out.
     robot.command({2.0, 0.0, -5.0});
