@@ -27,6 +27,11 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   available_ = !path.empty();
   for (NodeId id : path) available_ = available_ && map_.node(id).odometry.has_value();
   if (!available_) return;
+  before_first_ = 0;
+  if (const auto previous = map_.previousInTraversal(path.front())) {
+    const MapNode& p = map_.node(*previous);
+    if (p.odometry) before_first_ = p.odometry->distanceTo(*map_.node(path.front()).odometry);
+  }
   for (std::size_t k = 1; k < path.size(); ++k) {
     const MapNode& a = map_.node(path[k - 1]);
     const MapNode& b = map_.node(path[k]);
@@ -132,14 +137,18 @@ Pose2 TaughtPathTracker::localisedAt(std::size_t index) const {
   // The GNM learns distances to goals ahead only (training goals are later frames), so the node
   // it scores nearest is the first one ahead: the robot is between it and the one before.
   if (index > 0) return poseAt(0.5 * (arc_[index - 1] + arc_[index]));
-  if (nodes_.size() < 2) return nodes_.front();
-  return nodes_.front() * Pose2(-0.5 * arc_[1], 0, 0);
+  // The path starts at the estimate: halfway back to the node before it in its traversal, or
+  // at the node itself where the traversal starts (the teach started there).
+  return nodes_.front() * Pose2(-0.5 * before_first_, 0, 0);
 }
 
 double TaughtPathTracker::localisationVariance(std::size_t index) const {
-  // Uniform over the segment before the node (or half a spacing behind the first), with a
-  // floor for the map's own odometry error.
-  const double span = index > 0 ? arc_[index] - arc_[index - 1] : (arc_.size() > 1 ? arc_[1] : 0);
+  // Uniform over the segment before the node (for the path's first node, the one before it in
+  // its traversal, else the one after), with a floor for the map's own odometry error.
+  const double span = index > 0           ? arc_[index] - arc_[index - 1]
+                      : before_first_ > 0 ? before_first_
+                      : arc_.size() > 1   ? arc_[1]
+                                          : 0.0;
   return span * span / 12.0 + kMinLocalisationSd * kMinLocalisationSd;
 }
 

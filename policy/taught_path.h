@@ -82,6 +82,7 @@ class TaughtPathTracker {
   std::optional<Pose2> last_odometry_;
   std::optional<std::size_t> last_estimate_;
   double along_variance_ = 0;  // m^2, of the pose along the path
+  double before_first_ = 0;    // m from the node before path[0] in its traversal (0: none)
   bool heading_initialised_ = false;
 };
 

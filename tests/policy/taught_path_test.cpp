@@ -58,11 +58,15 @@ TEST(TaughtPath, ReplaysTheTaughtSpeedAlongTheTaughtLine) {
     EXPECT_NEAR(step->waypoints[m].x, 0.5 * static_cast<double>(m + 1), 1e-9);
     EXPECT_NEAR(step->waypoints[m].y, 0.0, 1e-9);
   }
-  // At the first node there is none before it: half a spacing behind it.
+  // A path that starts at its estimate: halfway back to the node before it in the traversal,
+  // or at the node itself where the traversal starts.
   TaughtPathTracker first(map, robot());
   first.setPath(idsOf(map));
   first.predict(0, Pose2());
-  EXPECT_NEAR(first.pose()->x(), -0.1, 1e-9);
+  EXPECT_NEAR(first.pose()->x(), 0.0, 1e-9);
+  first.setPath({3, 4, 5, 6});
+  first.predict(0, Pose2());
+  EXPECT_NEAR(first.pose()->x(), -0.1, 1e-9);  // path frame: node 3 at the origin
 }
 
 TEST(TaughtPath, OdometryCarriesThePoseAndTheWaypointsLeadBackToTheLine) {
