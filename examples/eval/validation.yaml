@@ -1,14 +1,13 @@
 # A validation suite: five worlds of five styles and route seed 5, none of them used to choose a
-# gain or a rule (the other suites were). All four deployment robots, this navigator only (add
-# authors to methods for the baseline row).
+# gain or a rule (the other suites were). All four deployment robots, both methods.
 #
 #   gnm eval examples/eval/validation.yaml --out runs/validation
 #
-# Runtime: 40 episodes in 87 s on the 2-core VM, otherwise idle (2026-12-17, session 4).
+# Runtime: 80 episodes in 165 s on the 2-core VM, otherwise idle (2026-12-17, session 4).
 format: gnm-eval/1
 description: validation worlds, not used for tuning
 model: ../models/gnm_sim.yaml
-methods: [gnm]
+methods: [gnm, authors]
 robots: [locobot, tello, vizbot, jackal]
 worlds:
   office_1401: {generate: {style: office, seed: 1401, size: [14, 12]}}
