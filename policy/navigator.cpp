@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "robots/controllers/turn_in_place.h"
 
 namespace gnm {
 
@@ -321,25 +322,9 @@ NavigatorStep Navigator::step(const Frame& frame) {
       w.sin_yaw = std::sin(yaw);
     }
   }
-  s.command = capStep(unstall(controller_.compute(s.waypoints, robot_), s.waypoints));
+  s.command =
+      capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_));
   return s;
-}
-
-VelocityCommand Navigator::unstall(VelocityCommand command,
-                                   const std::vector<NormalisedWaypoint>& waypoints) const {
-  // A target behind the robot gives the authors' controller nothing to do (no reverse, no turn
-  // toward it): the robot would stand still until the time limit. Turn toward it in place.
-  constexpr double kStill = 1e-3;
-  if (std::abs(command.v) > kStill || std::abs(command.vy) > kStill ||
-      std::abs(command.w) > kStill || robot_.drive == DriveType::kAckermann || waypoints.empty())
-    return command;
-  const NormalisedWaypoint& far = waypoints.back();
-  if (std::hypot(far.x, far.y) * robot_.metresPerWaypointUnit() < kStill) return command;
-  const double heading = std::atan2(far.y, far.x);
-  VelocityCommand turn;
-  turn.w = std::clamp(heading * robot_.frame_rate / static_cast<double>(waypoints.size()),
-                      -robot_.max_w, robot_.max_w);
-  return turn;
 }
 
 bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {

@@ -137,8 +137,6 @@ class Navigator {
   bool gate(Localization& loc);
   VelocityCommand capStep(VelocityCommand command) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
-  VelocityCommand unstall(VelocityCommand command,
-                          const std::vector<NormalisedWaypoint>& waypoints) const;
 
   const TopoMap& map_;
   NodeImages& images_;

@@ -12,6 +12,7 @@
 #include "robots/controllers/holonomic_controller.h"
 #include "robots/controllers/make_controller.h"
 #include "robots/controllers/pure_pursuit_controller.h"
+#include "robots/controllers/turn_in_place.h"
 
 namespace gnm {
 namespace {
@@ -94,6 +95,39 @@ TEST(AuthorsController, DxZeroTurnsAndNeverReverses) {
   // behind: v clipped to 0 (never reverse)
   cmd = c.compute(toward(-2, 0.1), r);
   EXPECT_DOUBLE_EQ(cmd.v, 0.0);
+}
+
+TEST(TurnInPlace, ATargetBehindTheAuthorsControllerTurnsTheRobotTowardIt) {
+  const RobotConfig r = locobot();
+  const AuthorsController c(2);
+  // Behind and a little to the right: the authors' conversion gives no speed and a small turn
+  // the wrong way (atan(dy / dx) with dx < 0); the robot turns right, at most max_w.
+  const auto behind = toward(-2, -0.1);
+  const VelocityCommand raw = c.compute(behind, r);
+  ASSERT_DOUBLE_EQ(raw.v, 0.0);
+  EXPECT_GT(raw.w, 0.0);
+  const VelocityCommand cmd = turnInPlaceIfStalled(raw, behind, r);
+  EXPECT_DOUBLE_EQ(cmd.v, 0.0);
+  EXPECT_DOUBLE_EQ(cmd.w, -r.max_w);
+  // A small turn toward a target behind on the left becomes a turn left.
+  EXPECT_GT(turnInPlaceIfStalled(c.compute(toward(-2, 0.1), r), toward(-2, 0.1), r).w, 0.0);
+}
+
+TEST(TurnInPlace, LeavesMovingTurningAndAckermannCommandsAlone) {
+  const RobotConfig r = locobot();
+  const AuthorsController c(2);
+  const auto ahead = toward(0.4, 0.2);
+  const VelocityCommand driving = c.compute(ahead, r);
+  EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(driving, ahead, r).v, driving.v);
+  // The controller's own turn in place toward a target abeam stays as it is.
+  const auto abeam = toward(1e-9, 1);
+  const VelocityCommand turning = c.compute(abeam, r);
+  EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(turning, abeam, r).w, turning.w);
+  // A still command with a target straight ahead but nothing to turn by: nothing to do.
+  EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(VelocityCommand{}, toward(0, 0), r).w, 0.0);
+  // A car cannot turn in place: its command is its controller's.
+  const RobotConfig ackermann = car();
+  EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(VelocityCommand{}, toward(-2, 0.5), ackermann).w, 0.0);
 }
 
 TEST(AuthorsController, TracksTheConfiguredWaypoint) {
