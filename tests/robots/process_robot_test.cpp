@@ -91,7 +91,10 @@ TEST(ProcessRobot, WatchdogStopsTheBaseWhenCommandsStop) {
       if (e.message.find("watchdog") != std::string::npos) return true;
     return false;
   }));
-  EXPECT_THAT(test::readText(b.log), HasSubstr("cmd 0.3000 0.0000 0.0000\nstop\n"));
+  // The stop went down the bridge's stdin before the event; the bridge logs it when it reads it.
+  EXPECT_TRUE(test::eventually([&] {
+    return test::readText(b.log).find("cmd 0.3000 0.0000 0.0000\nstop\n") != std::string::npos;
+  })) << test::readText(b.log);
   // A new command moves it again.
   robot.command({0.1, 0.0, 0.0});
   EXPECT_TRUE(test::eventually(
