@@ -24,10 +24,10 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   nodes_.assign(path.size(), Pose2());
   arc_.assign(path.size(), 0.0);
   speed_.assign(path.size(), robot_.max_v);
+  before_first_ = 0;
   available_ = !path.empty();
   for (NodeId id : path) available_ = available_ && map_.node(id).odometry.has_value();
   if (!available_) return;
-  before_first_ = 0;
   if (const auto previous = map_.previousInTraversal(path.front())) {
     const MapNode& p = map_.node(*previous);
     if (p.odometry) before_first_ = p.odometry->distanceTo(*map_.node(path.front()).odometry);

@@ -14,9 +14,9 @@ VelocityCommand turnInPlaceIfStalled(const VelocityCommand& command,
     return command;
   const NormalisedWaypoint& far = waypoints.back();
   if (std::hypot(far.x, far.y) * robot.metresPerWaypointUnit() < kStill) return command;
-  // A target ahead that the controller already turns toward (its own turn in place) is its call.
-  if (far.x > 0 && std::abs(command.w) > kStill) return command;
   const double heading = std::atan2(far.y, far.x);
+  // A controller that already turns toward the target (its own turn in place) makes the call.
+  if (std::abs(command.w) > kStill && (command.w > 0) == (heading > 0)) return command;
   VelocityCommand turn;
   turn.w = std::clamp(heading * robot.frame_rate / static_cast<double>(waypoints.size()),
                       -robot.max_w, robot.max_w);

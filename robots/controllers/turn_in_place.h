@@ -6,11 +6,11 @@
 
 namespace gnm {
 
-// A controller's command, unless it leaves the robot where it is while the target lies behind
-// it (or it neither drives nor turns): then a turn in place toward the last waypoint. The
-// authors' conversion, for one, clips a target behind to no speed and a small turn of the wrong
-// size (atan(dy/dx) with dx < 0), and the robot would stand until the time limit. Robots that
-// cannot turn in place (Ackermann) get the controller's command unchanged.
+// A controller's command, unless it leaves the robot where it is without turning toward the
+// target (the last waypoint): then a turn in place toward it. The authors' conversion, for one,
+// clips a target behind to no speed and a small turn the wrong way (atan(dy/dx) with dx < 0),
+// and the robot would stand until the time limit. Robots that cannot turn in place (Ackermann)
+// get the controller's command unchanged.
 VelocityCommand turnInPlaceIfStalled(const VelocityCommand& command,
                                      const std::vector<NormalisedWaypoint>& waypoints,
                                      const RobotConfig& robot);

@@ -123,7 +123,10 @@ TEST(TurnInPlace, LeavesMovingTurningAndAckermannCommandsAlone) {
   const auto abeam = toward(1e-9, 1);
   const VelocityCommand turning = c.compute(abeam, r);
   EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(turning, abeam, r).w, turning.w);
-  // A still command with a target straight ahead but nothing to turn by: nothing to do.
+  // A turn in place toward a target behind (pure pursuit's) stays as it is too.
+  const VelocityCommand toward_behind{0.0, 0.0, -0.3};
+  EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(toward_behind, toward(-2, -0.1), r).w, -0.3);
+  // A target where the robot already is: nothing to do.
   EXPECT_DOUBLE_EQ(turnInPlaceIfStalled(VelocityCommand{}, toward(0, 0), r).w, 0.0);
   // A car cannot turn in place: its command is its controller's.
   const RobotConfig ackermann = car();
