@@ -223,7 +223,8 @@ NavigatorStep Navigator::step(const Frame& frame) {
   // The taught path: dead-reckon along it, correct the heading by the nearest node's image.
   std::optional<TaughtPathStep> taught;
   if (options_.taught_path_weight > 0 && tracker_.available()) {
-    if (const auto reference = tracker_.predict(i, frame.odometry)) {
+    const bool weak = !s.verified && !s.bridged && loc.distance > options_.weak_localisation_above;
+    if (const auto reference = tracker_.predict(i, frame.odometry, weak)) {
       if (const auto b =
               bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
         tracker_.correctHeading(*reference, b->bearing);
@@ -238,13 +239,14 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.taught_pose = tracker_.pose();
     s.taught_remaining = taught->remaining;
     // Reached by the taught geometry: at the path's end (within half a control period's travel)
-    // while the localiser agrees the robot is among the last nodes.
+    // while the localiser agrees the robot is among the last nodes, or the goal's image shares
+    // as many feature matches with the frame as a verified place needs.
     const double step_m = options_.max_step > 0
                               ? std::min(options_.max_step, robot_.metresPerWaypointUnit())
                               : robot_.metresPerWaypointUnit();
     may_reach = taught->remaining <= std::max(0.5, 3 * step_m);
-    if (path_.back() == goal_ && i + 3 >= path_.size() &&
-        taught->remaining <= std::max(0.05, 0.5 * step_m)) {
+    if (path_.back() == goal_ && taught->remaining <= std::max(0.05, 0.5 * step_m) &&
+        (i + 3 >= path_.size() || seesGoal(images.back()))) {
       s.reached = true;
       s.subgoal = goal_;
       s.subgoal_distance = loc.distance;
@@ -325,6 +327,15 @@ NavigatorStep Navigator::step(const Frame& frame) {
   s.command =
       capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_));
   return s;
+}
+
+bool Navigator::seesGoal(const cv::Mat& frame) {
+  // A localiser blind to this camera (moved, or the model's distances flat) cannot agree that
+  // the robot is at the end; feature matches with the goal's image can.
+  if (options_.verify_matches <= 0) return false;
+  const cv::Mat goal = goal_image_.empty() ? images_.get(map_.node(goal_)) : goal_image_;
+  const auto b = bearing_.estimate(frame, goal);
+  return b && b->matches >= options_.verify_matches;
 }
 
 bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {

@@ -53,6 +53,11 @@ struct NavigatorOptions {
   // Where the path has no recorded odometry the GNM's waypoints are used alone. 0: GNM only.
   double taught_path_weight = 1.0;
   TaughtPathOptions taught;
+  // A localiser estimate whose predicted distance is above this many steps is weak: the model
+  // put even the best node far away (with gnm_sim, a nominal camera's median is 2.7 steps and
+  // its 90th percentile 8; a moved camera's median 13.6), so the taught path leans on it less
+  // and is never re-anchored by it. Feature-verified places are never weak.
+  double weak_localisation_above = 10.0;
   // At most this many metres per control period (0: no cap). The loop sees one frame a period;
   // a robot that moves farther than this between frames outruns its own localisation (a Jackal
   // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
@@ -137,6 +142,7 @@ class Navigator {
   bool gate(Localization& loc);
   VelocityCommand capStep(VelocityCommand command) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
+  bool seesGoal(const cv::Mat& frame);
 
   const TopoMap& map_;
   NodeImages& images_;

@@ -17,6 +17,17 @@ TaughtPathTracker::TaughtPathTracker(const TopoMap& map, const RobotConfig& robo
     : map_(map), robot_(robot), options_(options) {}
 
 void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
+  // What the old path knew: the node the robot was nearest and its pose from there.
+  std::optional<std::pair<NodeId, Pose2>> known;
+  if (available_ && pose_ && last_estimate_ && !path.empty()) {
+    const std::size_t near = nearestIndex(project(*last_estimate_));
+    known.emplace(path_[near], nodes_[near].relative(*pose_));
+  }
+  const std::optional<Pose2> odometry = last_odometry_;
+  const double variance = along_variance_;
+  const bool heading = heading_initialised_;
+  path_ = path;
+  carried_ = false;
   pose_.reset();
   last_odometry_.reset();
   last_estimate_.reset();
@@ -49,6 +60,32 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     const double dt = std::abs(b.time - a.time);
     if (same && dt > 1e-3 && length > kMinSegment) speed_[k] = std::min(robot_.max_v, length / dt);
   }
+  if (known && odometry && carryOver(known->first, known->second, path)) {
+    last_odometry_ = odometry;
+    along_variance_ = variance;
+    heading_initialised_ = heading;
+    carried_ = true;
+  }
+}
+
+bool TaughtPathTracker::carryOver(NodeId node, const Pose2& from_node,
+                                  const std::vector<NodeId>& path) {
+  const MapNode& was = map_.node(node);
+  std::optional<std::size_t> same_traversal;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (path[k] == node) {
+      pose_ = nodes_[k] * from_node;
+      last_estimate_ = k;
+      return true;
+    }
+    if (!same_traversal && map_.node(path[k]).traversal == was.traversal) same_traversal = k;
+  }
+  if (!same_traversal) return false;
+  // Through the traversal's recorded odometry: the old node seen from the new one.
+  const MapNode& anchor = map_.node(path[*same_traversal]);
+  pose_ = nodes_[*same_traversal] * anchor.odometry->relative(*was.odometry) * from_node;
+  last_estimate_ = *same_traversal;
+  return true;
 }
 
 double TaughtPathTracker::project(std::size_t near) const {
@@ -97,7 +134,8 @@ double TaughtPathTracker::speedAt(double arc) const {
   return std::max(v, options_.min_speed_fraction * robot_.max_v);
 }
 
-std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, const Pose2& odometry) {
+std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, const Pose2& odometry,
+                                                      bool weak) {
   if (!available_) return std::nullopt;
   estimate = std::min(estimate, nodes_.size() - 1);
   if (!pose_) {
@@ -110,13 +148,19 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
         options_.odometry_noise * options_.odometry_noise * step.translation().norm();
     // Only a step forward corrects: the controller never drives the path backwards, so an
     // estimate that falls back is the localiser's noise or a look-alike (a kidnapped robot's
-    // estimate leaves the path, and a new path resets the tracker).
-    if (estimate > *last_estimate_) {
-      const Pose2 measured = localisedAt(estimate);
-      const Pose2 offset = measured.relative(*pose_);
-      const double r = localisationVariance(estimate);
+    // estimate leaves the path, and the path planned from it re-anchors). A weak estimate that
+    // puts the robot behind its pose is a localiser that stood still while the robot drove (a
+    // model blind through a moved camera scores the first node ahead nearest for metres).
+    // The first estimate after a path was carried over is weighed whichever way it points: a
+    // strong one far away is a robot that is not where odometry says (kidnapped, or a wrong
+    // start), and it re-anchors.
+    const bool forward = carried_ || estimate > *last_estimate_;
+    const Pose2 measured = localisedAt(estimate);
+    const Pose2 offset = measured.relative(*pose_);
+    if (forward && !(weak && offset.x() > 0)) {
+      const double r = localisationVariance(estimate) * (weak ? options_.weak_variance_scale : 1.0);
       const double distance = offset.translation().norm();
-      if (distance > options_.reanchor_distance &&
+      if (!weak && distance > options_.reanchor_distance &&
           distance > 3.0 * std::sqrt(along_variance_ + r)) {
         pose_ = measured;
         along_variance_ = r;
@@ -129,7 +173,8 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
     }
   }
   last_odometry_ = odometry;
-  last_estimate_ = last_estimate_ ? std::max(estimate, *last_estimate_) : estimate;
+  last_estimate_ = last_estimate_ && !carried_ ? std::max(estimate, *last_estimate_) : estimate;
+  carried_ = false;
   return nearestIndex(project(*last_estimate_));
 }
 

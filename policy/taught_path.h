@@ -23,6 +23,10 @@ struct TaughtPathOptions {
   // reanchor_distance and three standard deviations resets the pose to the localiser's.
   double odometry_noise = 0.1;
   double reanchor_distance = 1.0;  // m
+  // A weak estimate (the caller says so: the model put even its best node far away, as it does
+  // through a moved camera) is this many times less certain, never re-anchors, and is ignored
+  // where it puts the robot behind its pose.
+  double weak_variance_scale = 4.0;
   // The taught speed is replayed, but never slower than this share of max_v.
   double min_speed_fraction = 0.3;
 };
@@ -45,13 +49,18 @@ class TaughtPathTracker {
  public:
   TaughtPathTracker(const TopoMap& map, const RobotConfig& robot, TaughtPathOptions options = {});
 
-  // A new path: forgets the pose. Paths with a node lacking odometry are not tracked.
+  // A new path. The pose carries over, expressed on the new path, where the new path holds the
+  // node the robot was nearest or another node of its traversal (a replan from a look-alike
+  // estimate must not throw away what odometry knows), and the next estimate is weighed against
+  // it as any forward one is; else it is forgotten. An empty path forgets it. Paths with a node
+  // lacking odometry are not tracked.
   void setPath(const std::vector<NodeId>& path);
   bool available() const { return available_; }
 
   // Dead-reckons with the robot's odometry and moves toward the localiser's estimate (index
   // into the path); returns the path index whose image should correct the heading.
-  std::optional<std::size_t> predict(std::size_t estimate, const Pose2& odometry);
+  std::optional<std::size_t> predict(std::size_t estimate, const Pose2& odometry,
+                                     bool weak = false);
   // Dead-reckons alone, while the localiser has nothing to say; returns the path index nearest
   // the robot (which the next predict() takes as the last estimate).
   std::optional<std::size_t> deadReckon(const Pose2& odometry);
@@ -70,11 +79,13 @@ class TaughtPathTracker {
   Pose2 localisedAt(std::size_t index) const;
   double localisationVariance(std::size_t index) const;
   std::size_t nearestIndex(double arc) const;
+  bool carryOver(NodeId node, const Pose2& from_node, const std::vector<NodeId>& path);
 
   const TopoMap& map_;
   RobotConfig robot_;
   TaughtPathOptions options_;
   bool available_ = false;
+  std::vector<NodeId> path_;
   std::vector<Pose2> nodes_;   // the path's nodes in the path frame
   std::vector<double> arc_;    // metres along the path to each node
   std::vector<double> speed_;  // taught speed on the segment ending at each node (m/s)
@@ -84,6 +95,7 @@ class TaughtPathTracker {
   double along_variance_ = 0;  // m^2, of the pose along the path
   double before_first_ = 0;    // m from the node before path[0] in its traversal (0: none)
   bool heading_initialised_ = false;
+  bool carried_ = false;  // the pose came over from the previous path; no estimate since
 };
 
 }  // namespace gnm

@@ -64,9 +64,10 @@ TEST(TaughtPath, ReplaysTheTaughtSpeedAlongTheTaughtLine) {
   first.setPath(idsOf(map));
   first.predict(0, Pose2());
   EXPECT_NEAR(first.pose()->x(), 0.0, 1e-9);
-  first.setPath({3, 4, 5, 6});
-  first.predict(0, Pose2());
-  EXPECT_NEAR(first.pose()->x(), -0.1, 1e-9);  // path frame: node 3 at the origin
+  TaughtPathTracker later(map, robot());
+  later.setPath({3, 4, 5, 6});
+  later.predict(0, Pose2());
+  EXPECT_NEAR(later.pose()->x(), -0.1, 1e-9);  // path frame: node 3 at the origin
 }
 
 TEST(TaughtPath, OdometryCarriesThePoseAndTheWaypointsLeadBackToTheLine) {
@@ -194,6 +195,51 @@ TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
   ASSERT_TRUE(tracker.available());
   tracker.predict(1, Pose2());                            // halfway to node 1: 0.1 m along
   EXPECT_NEAR(tracker.propose(5)->remaining, 0.7, 1e-9);  // 0.3 + 0 (the link) + 0.4
+}
+
+TEST(TaughtPath, AWeakEstimateLeansLessAndNeverReanchors) {
+  // The robot drives 1 m with the localiser in step, then the localiser claims a node 2 m on.
+  auto after = [](bool weak) {
+    const TopoMap map = straightMap(31);
+    TaughtPathTracker tracker(map, robot());
+    tracker.setPath(idsOf(map));
+    tracker.predict(1, Pose2());  // at 0.1 m
+    for (int k = 1; k <= 5; ++k) tracker.predict(1 + k, Pose2(0.2 * k, 0, 0));
+    tracker.predict(16, Pose2(1.0, 0, 0), weak);  // node 16 at 3.2 m: 2 m ahead of 1.1 m
+    return tracker.pose()->x();
+  };
+  EXPECT_NEAR(after(false), 3.1, 1e-9);  // re-anchored halfway to the node before
+  const double weak = after(true);
+  EXPECT_GT(weak, 1.1);  // still moved toward it by the filter
+  EXPECT_LT(weak, 1.6);
+}
+
+TEST(TaughtPath, ANewPathKeepsThePoseWhereTheMapJoinsThem) {
+  const TopoMap map = straightMap(11);
+  TaughtPathTracker tracker(map, robot());
+  auto drive = [&] {
+    tracker.setPath(idsOf(map));
+    tracker.predict(1, Pose2());  // at 0.1 m
+    for (int k = 1; k <= 4; ++k) tracker.predict(1 + k, Pose2(0.1 * k, 0, 0));
+    return tracker.pose()->x();  // on the first path, node 0 at the origin
+  };
+  const double x = drive();
+  // A replan from node 4 on: the same traversal, node 4 at the origin.
+  tracker.setPath({4, 5, 6, 7, 8, 9, 10});
+  ASSERT_TRUE(tracker.pose().has_value());
+  EXPECT_NEAR(tracker.pose()->x(), x - 0.8, 1e-9);
+  // A path the robot's nearest node is not on, but its traversal is: through the odometry.
+  tracker.setPath({6, 7, 8, 9, 10});
+  ASSERT_TRUE(tracker.pose().has_value());
+  EXPECT_NEAR(tracker.pose()->x(), x - 1.2, 1e-9);
+  // A strong estimate far from the carried pose is believed: the robot was moved.
+  tracker.predict(4, Pose2(0.4, 0, 0));  // node 10: halfway back to node 9 is 0.7 m on
+  EXPECT_NEAR(tracker.pose()->x(), 0.7, 1e-9);
+  // An empty path forgets.
+  drive();
+  tracker.setPath({});
+  tracker.setPath(idsOf(map));
+  EXPECT_FALSE(tracker.pose().has_value());
 }
 
 }  // namespace
