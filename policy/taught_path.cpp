@@ -60,7 +60,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     const double dt = std::abs(b.time - a.time);
     if (same && dt > 1e-3 && length > kMinSegment) speed_[k] = std::min(robot_.max_v, length / dt);
   }
-  if (known && odometry && carryOver(known->first, known->second, path)) {
+  if (known && odometry && carryOver(known->first, known->second)) {
     last_odometry_ = odometry;
     along_variance_ = variance;
     heading_initialised_ = heading;
@@ -68,21 +68,20 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   }
 }
 
-bool TaughtPathTracker::carryOver(NodeId node, const Pose2& from_node,
-                                  const std::vector<NodeId>& path) {
+bool TaughtPathTracker::carryOver(NodeId node, const Pose2& from_node) {
   const MapNode& was = map_.node(node);
   std::optional<std::size_t> same_traversal;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    if (path[k] == node) {
+  for (std::size_t k = 0; k < path_.size(); ++k) {
+    if (path_[k] == node) {
       pose_ = nodes_[k] * from_node;
       last_estimate_ = k;
       return true;
     }
-    if (!same_traversal && map_.node(path[k]).traversal == was.traversal) same_traversal = k;
+    if (!same_traversal && map_.node(path_[k]).traversal == was.traversal) same_traversal = k;
   }
   if (!same_traversal) return false;
   // Through the traversal's recorded odometry: the old node seen from the new one.
-  const MapNode& anchor = map_.node(path[*same_traversal]);
+  const MapNode& anchor = map_.node(path_[*same_traversal]);
   pose_ = nodes_[*same_traversal] * anchor.odometry->relative(*was.odometry) * from_node;
   last_estimate_ = *same_traversal;
   return true;

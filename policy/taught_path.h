@@ -79,7 +79,8 @@ class TaughtPathTracker {
   Pose2 localisedAt(std::size_t index) const;
   double localisationVariance(std::size_t index) const;
   std::size_t nearestIndex(double arc) const;
-  bool carryOver(NodeId node, const Pose2& from_node, const std::vector<NodeId>& path);
+  // Puts the pose on the new path from `from_node`, the pose seen from map node `node`.
+  bool carryOver(NodeId node, const Pose2& from_node);
 
   const TopoMap& map_;
   RobotConfig robot_;
