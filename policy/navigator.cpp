@@ -44,6 +44,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.max_step = 0.0;
   o.bridge_lost = 0.0;
   o.verify_matches = 0;
+  o.parallax_fix = false;
   return o;
 }
 
@@ -58,6 +59,7 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       options_(options),
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
+      parallax_(bearing_.matcher()),
       tracker_(map, robot, options.taught),
       verifier_(bearing_, options.verify_matches),
       planner_(map),
@@ -225,8 +227,15 @@ NavigatorStep Navigator::step(const Frame& frame) {
   if (options_.taught_path_weight > 0 && tracker_.available()) {
     const bool weak = !s.verified && !s.bridged && loc.distance > options_.weak_localisation_above;
     if (const auto reference = tracker_.predict(i, frame.odometry, weak)) {
-      if (const auto b =
-              bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
+      Pose2 robot;
+      if (const auto fix = parallaxFix(*reference, images.back(), robot)) {
+        // The fit's heading is the camera's alone, free of the offset the median mixes in.
+        tracker_.correctHeading(*reference, -fix->camera.yaw());
+        tracker_.correctLateral(*reference, robot, fix->lateral_sd);
+        s.bearing = -fix->camera.yaw();
+        s.parallax = robot;
+      } else if (const auto b =
+                     bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
         tracker_.correctHeading(*reference, b->bearing);
         s.bearing = b->bearing;
       }
@@ -327,6 +336,31 @@ NavigatorStep Navigator::step(const Frame& frame) {
   s.command =
       capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_));
   return s;
+}
+
+std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const cv::Mat& frame,
+                                                  Pose2& robot) {
+  if (!options_.parallax_fix || path_.size() < 2) return std::nullopt;
+  // The second view: the next node on the path where it was taught in the same traversal,
+  // else the one before.
+  const MapNode& a = map_.node(path_[reference]);
+  const MapNode* b = nullptr;
+  for (const std::size_t k : {reference + 1, reference - 1}) {
+    if (k >= path_.size()) continue;
+    const MapNode& n = map_.node(path_[k]);
+    if (n.traversal == a.traversal && n.odometry && a.odometry) {
+      b = &n;
+      break;
+    }
+  }
+  if (!b) return std::nullopt;
+  // The camera as configured on the base: the map was taught with it there.
+  const Pose2 mount(robot_.camera.offset.x(), robot_.camera.offset.y(),
+                    robot_.camera.yaw_deg * 3.14159265358979323846 / 180.0);
+  const Pose2 b_in_a = (*a.odometry * mount).relative(*b->odometry * mount);
+  const auto fix = parallax_.estimate(frame, images_.get(a), images_.get(*b), b_in_a);
+  if (fix) robot = mount * fix->camera * mount.inverse();
+  return fix;
 }
 
 bool Navigator::seesGoal(const cv::Mat& frame) {

@@ -13,6 +13,7 @@
 #include "mapping/planner.h"
 #include "mapping/topo_map.h"
 #include "policy/navigator_model.h"
+#include "policy/parallax_pose.h"
 #include "policy/place_verifier.h"
 #include "policy/taught_path.h"
 #include "policy/visual_bearing.h"
@@ -58,6 +59,11 @@ struct NavigatorOptions {
   // its 90th percentile 8; a moved camera's median 13.6), so the taught path leans on it less
   // and is never re-anchored by it. Feature-verified places are never weak.
   double weak_localisation_above = 10.0;
+  // Fix the taught path's pose sideways (and its heading) from the nearest node's image and its
+  // neighbour's (ParallaxPose: corners tracked into both and the current frame, triangulated over
+  // the teach odometry's baseline). The median bearing alone cannot tell a sideways offset from
+  // a turn, so a camera turned on its mount drives the robot off the taught line.
+  bool parallax_fix = true;
   // At most this many metres per control period (0: no cap). The loop sees one frame a period;
   // a robot that moves farther than this between frames outruns its own localisation (a Jackal
   // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
@@ -94,6 +100,7 @@ struct NavigatorStep {
   // it, else to the subgoal, whose waypoints it turned), when one was found
   std::optional<double> bearing;
   std::optional<Pose2> taught_pose;  // the taught path tracker's pose, when it tracked
+  std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
   double taught_remaining = 0.0;     // metres along the taught path to its end, when tracked
   bool replanned = false;            // a new path was planned this step
   bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
@@ -143,6 +150,7 @@ class Navigator {
   VelocityCommand capStep(VelocityCommand command) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
   bool seesGoal(const cv::Mat& frame);
+  std::optional<ParallaxFix> parallaxFix(std::size_t reference, const cv::Mat& frame, Pose2& robot);
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -152,6 +160,7 @@ class Navigator {
   NavigatorOptions options_;
   Localizer localizer_;
   VisualBearing bearing_;
+  ParallaxPose parallax_;
   TaughtPathTracker tracker_;
   PlaceVerifier verifier_;
   Planner planner_;

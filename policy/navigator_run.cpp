@@ -156,6 +156,7 @@ class Loop {
       rec.bearing = step.bearing;
       rec.taught_pose = step.taught_pose;
       rec.taught_remaining = step.taught_remaining;
+      rec.parallax = step.parallax;
       rec.bridged = step.bridged;
       rec.verified = step.verified;
       rec.compute_ms = compute_ms;

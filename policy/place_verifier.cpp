@@ -8,7 +8,7 @@ namespace {
 constexpr double kOverMedian = 1.5;
 }  // namespace
 
-PlaceVerifier::PlaceVerifier(VisualBearing& bearing, int min_matches)
+PlaceVerifier::PlaceVerifier(const VisualBearing& bearing, int min_matches)
     : bearing_(bearing), min_matches_(min_matches) {}
 
 std::optional<NodeId> PlaceVerifier::verify(

@@ -17,14 +17,14 @@ namespace gnm {
 // moved or re-mounted, new light); the navigator asks only when the model's window looked wrong.
 class PlaceVerifier {
  public:
-  PlaceVerifier(VisualBearing& bearing, int min_matches);
+  PlaceVerifier(const VisualBearing& bearing, int min_matches);
 
   // `candidates`: nodes with their images; nullopt when none stands out (or fewer than 3).
   std::optional<NodeId> verify(const cv::Mat& frame,
                                const std::vector<std::pair<NodeId, cv::Mat>>& candidates) const;
 
  private:
-  VisualBearing& bearing_;
+  const VisualBearing& bearing_;
   int min_matches_;
 };
 

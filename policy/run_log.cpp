@@ -106,6 +106,7 @@ std::string RunLog::stepJson(const RunLogStep& s) {
     pose(j, "taught", *s.taught_pose);
     j.field("taught_remaining", s.taught_remaining);
   }
+  if (s.parallax) pose(j, "parallax", *s.parallax);
   if (s.bridged) j.field("bridged", true);
   if (s.verified) j.field("verified", true);
   j.field("compute_ms", s.compute_ms).endObject();

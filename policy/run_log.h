@@ -28,8 +28,10 @@ namespace gnm {
 //                  by the CLI for scoring and drawing; the navigator never sees it), bearing
 //                  (rad, when measured), taught [x, y, yaw] and taught_remaining (when the taught
 //                  path was tracked; its frame has the path's first node at the origin),
-//                  bridged (true while lost and driving the taught path on odometry), verified
-//                  (true when feature matches overruled the model's place), compute_ms.
+//                  parallax [x, y, yaw] (the robot seen from the taught path's reference node,
+//                  when the images fixed it), bridged (true while lost and driving the taught path
+//                  on odometry), verified (true when feature matches overruled the model's place),
+//                  compute_ms.
 //   events.jsonl   one JSON object an event: t, kind, message.
 //   frames/        (optional) NNNNNN.png, the camera frame of each step, by seq.
 //
@@ -70,6 +72,7 @@ struct RunLogStep {
   std::optional<double> bearing;     // rad, + left: the visual bearing measured this step
   std::optional<Pose2> taught_pose;  // the dead-reckoned pose on the taught path (path frame)
   double taught_remaining = 0;       // metres along the taught path to its end
+  std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
   bool bridged = false;              // lost, driving the taught path on odometry
   bool verified = false;             // feature matches overruled the model's place
   double compute_ms = 0;

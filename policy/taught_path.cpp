@@ -10,6 +10,7 @@ constexpr double kMinSegment = 1e-3;  // m: shorter segments carry no direction
 constexpr long kSearchBehind = 5;     // nodes around the estimate searched when projecting
 constexpr long kSearchAhead = 8;
 constexpr double kMinLocalisationSd = 0.05;  // m
+constexpr double kStartLateralSd = 0.1;      // m: where the localiser first puts the robot
 }  // namespace
 
 TaughtPathTracker::TaughtPathTracker(const TopoMap& map, const RobotConfig& robot,
@@ -25,6 +26,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   }
   const std::optional<Pose2> odometry = last_odometry_;
   const double variance = along_variance_;
+  const double lateral = lateral_variance_;
   const bool heading = heading_initialised_;
   path_ = path;
   carried_ = false;
@@ -63,6 +65,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   if (known && odometry && carryOver(known->first, known->second)) {
     last_odometry_ = odometry;
     along_variance_ = variance;
+    lateral_variance_ = lateral;
     heading_initialised_ = heading;
     carried_ = true;
   }
@@ -140,11 +143,14 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
   if (!pose_) {
     pose_ = localisedAt(estimate);
     along_variance_ = localisationVariance(estimate);
+    lateral_variance_ = kStartLateralSd * kStartLateralSd;
   } else {
     const Pose2 step = last_odometry_->relative(odometry);
     pose_ = *pose_ * step;
     along_variance_ +=
         options_.odometry_noise * options_.odometry_noise * step.translation().norm();
+    lateral_variance_ +=
+        options_.lateral_drift * options_.lateral_drift * step.translation().norm();
     // Only a step forward corrects: the controller never drives the path backwards, so an
     // estimate that falls back is the localiser's noise or a look-alike (a kidnapped robot's
     // estimate leaves the path, and the path planned from it re-anchors). A weak estimate that
@@ -163,6 +169,7 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
           distance > 3.0 * std::sqrt(along_variance_ + r)) {
         pose_ = measured;
         along_variance_ = r;
+        lateral_variance_ = kStartLateralSd * kStartLateralSd;
         heading_initialised_ = false;
       } else {
         const double gain = along_variance_ / (along_variance_ + r);
@@ -201,6 +208,7 @@ std::optional<std::size_t> TaughtPathTracker::deadReckon(const Pose2& odometry) 
   const Pose2 step = last_odometry_->relative(odometry);
   pose_ = *pose_ * step;
   along_variance_ += options_.odometry_noise * options_.odometry_noise * step.translation().norm();
+  lateral_variance_ += options_.lateral_drift * options_.lateral_drift * step.translation().norm();
   last_odometry_ = odometry;
   last_estimate_ = nearestIndex(project(*last_estimate_));
   return last_estimate_;
@@ -226,6 +234,21 @@ void TaughtPathTracker::correctHeading(std::size_t reference, double bearing) {
   pose_ = Pose2(pose_->x(), pose_->y(), pose_->yaw() + options_.heading_gain * innovation);
 }
 
+void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot,
+                                       double lateral_sd) {
+  if (!pose_ || reference >= nodes_.size() || !(lateral_sd > 0)) return;
+  const Pose2 measured = nodes_[reference] * robot;
+  const double yaw = nodes_[reference].yaw();
+  const Eigen::Vector2d left(-std::sin(yaw), std::cos(yaw));
+  const double innovation = left.dot(measured.translation() - pose_->translation());
+  if (!std::isfinite(innovation) || std::abs(innovation) > options_.max_lateral_innovation) return;
+  const double r = lateral_sd * lateral_sd;
+  const double gain = lateral_variance_ / (lateral_variance_ + r);
+  const Eigen::Vector2d t = pose_->translation() + gain * innovation * left;
+  pose_ = Pose2(t.x(), t.y(), pose_->yaw());
+  lateral_variance_ *= 1.0 - gain;
+}
+
 std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) const {
   if (!available_ || !pose_ || !last_estimate_) return std::nullopt;
   TaughtPathStep out;
@@ -234,8 +257,22 @@ std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) cons
   out.reference = nearestIndex(a);
   const double step = speedAt(a) / robot_.frame_rate;
   const double unit = robot_.metresPerWaypointUnit();
+  // Off the line by `offset`: the waypoints take it out over lateral_return metres, not within
+  // the controller's lookahead (a few centimetres at walking pace), which turns a sideways fix
+  // into a weave at the turn-rate limit.
+  const Pose2 here = poseAt(a);
+  const Eigen::Vector2d left(-std::sin(here.yaw()), std::cos(here.yaw()));
+  const double offset = left.dot(pose_->translation() - here.translation());
   for (std::size_t m = 1; m <= count; ++m) {
-    const Pose2 target = pose_->relative(poseAt(std::min(a + m * step, arc_.back())));
+    const double arc = std::min(a + m * step, arc_.back());
+    Pose2 on_path = poseAt(arc);
+    if (options_.lateral_return > 0) {
+      const double keep = std::max(0.0, 1.0 - (arc - a) / options_.lateral_return);
+      const Eigen::Vector2d side(-std::sin(on_path.yaw()), std::cos(on_path.yaw()));
+      const Eigen::Vector2d t = on_path.translation() + keep * offset * side;
+      on_path = Pose2(t.x(), t.y(), on_path.yaw());
+    }
+    const Pose2 target = pose_->relative(on_path);
     out.waypoints.push_back(
         {target.x() / unit, target.y() / unit, std::cos(target.yaw()), std::sin(target.yaw())});
   }

@@ -27,6 +27,15 @@ struct TaughtPathOptions {
   // through a moved camera) is this many times less certain, never re-anchors, and is ignored
   // where it puts the robot behind its pose.
   double weak_variance_scale = 4.0;
+  // Sideways, the pose is a Kalman filter too: dead-reckoning loses lateral_drift metres per
+  // square-root metre driven (a heading error turns into an offset), and a sideways fix against
+  // a node's image (ParallaxPose) corrects it; innovations beyond max_lateral_innovation are
+  // taken as wrong fixes and ignored.
+  double lateral_drift = 0.1;
+  double max_lateral_innovation = 0.5;  // m
+  // The waypoints lead back to the line over this many metres along it (0: at once, to the
+  // path's own points).
+  double lateral_return = 1.0;  // m
   // The taught speed is replayed, but never slower than this share of max_v.
   double min_speed_fraction = 0.3;
 };
@@ -66,6 +75,9 @@ class TaughtPathTracker {
   std::optional<std::size_t> deadReckon(const Pose2& odometry);
   // `bearing`: rad, + left, the turn that faces the robot the way path[reference]'s image faces.
   void correctHeading(std::size_t reference, double bearing);
+  // `robot`: the robot's pose seen from path[reference]'s recorded pose, measured from the
+  // images with `lateral_sd` (m) sideways; only its sideways component is taken.
+  void correctLateral(std::size_t reference, const Pose2& robot, double lateral_sd);
   // The waypoints (count of them) from the robot's current pose; nullopt when not available.
   std::optional<TaughtPathStep> propose(std::size_t count) const;
 
@@ -93,8 +105,9 @@ class TaughtPathTracker {
   std::optional<Pose2> pose_;
   std::optional<Pose2> last_odometry_;
   std::optional<std::size_t> last_estimate_;
-  double along_variance_ = 0;  // m^2, of the pose along the path
-  double before_first_ = 0;    // m from the node before path[0] in its traversal (0: none)
+  double along_variance_ = 0;    // m^2, of the pose along the path
+  double lateral_variance_ = 0;  // m^2, across it
+  double before_first_ = 0;      // m from the node before path[0] in its traversal (0: none)
   bool heading_initialised_ = false;
   bool carried_ = false;  // the pose came over from the previous path; no estimate since
 };

@@ -1,9 +1,9 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-#include <opencv2/features2d.hpp>
 #include <optional>
 
+#include "policy/feature_matcher.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -25,16 +25,16 @@ class VisualBearing {
   explicit VisualBearing(const CameraConfig& camera, int min_matches = 12);
 
   // nullopt when too few features match (a textureless view, or an unrelated image).
-  std::optional<BearingEstimate> estimate(const cv::Mat& current_bgr, const cv::Mat& target_bgr);
+  std::optional<BearingEstimate> estimate(const cv::Mat& current_bgr,
+                                          const cv::Mat& target_bgr) const;
+  std::optional<BearingEstimate> estimate(const ImageFeatures& current,
+                                          const ImageFeatures& target) const;
+
+  const FeatureMatcher& matcher() const { return matcher_; }
 
  private:
-  double azimuth(const cv::Point2f& pixel) const;
-
-  CameraConfig camera_;
+  FeatureMatcher matcher_;
   int min_matches_;
-  double focal_;
-  cv::Ptr<cv::ORB> orb_;
-  cv::BFMatcher matcher_;
 };
 
 }  // namespace gnm

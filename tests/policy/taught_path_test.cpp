@@ -102,6 +102,36 @@ TEST(TaughtPath, TheVisualBearingSetsThenNudgesTheHeading) {
   EXPECT_NEAR(tracker.pose()->yaw(), -0.14, 1e-9);
 }
 
+TEST(TaughtPath, ASidewaysFixMovesThePoseAcrossThePathByItsCertainty) {
+  const TopoMap map = straightMap(11);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath(idsOf(map));
+  tracker.predict(1, Pose2());  // at x 0.1 on the line, 0.1 m sideways uncertainty
+  // The images say the robot is 0.2 m left of node 1, and a little ahead of it: only the
+  // sideways part moves the pose, and a sharp fix moves it nearly all the way.
+  tracker.correctLateral(1, Pose2(0.15, 0.2, 0.0), 0.01);
+  EXPECT_NEAR(tracker.pose()->x(), 0.1, 1e-9);
+  EXPECT_NEAR(tracker.pose()->y(), 0.2 * 0.01 / (0.01 + 0.0001), 1e-9);
+  const double after_sharp = tracker.pose()->y();
+  // Back to the right, gently: the offset goes over lateral_return (1 m), a quarter of it by
+  // the fifth waypoint (0.25 m on, in units of 0.1 m).
+  auto step = tracker.propose(5);
+  for (const NormalisedWaypoint& w : step->waypoints) EXPECT_LT(w.y, 0.0);
+  EXPECT_NEAR(step->waypoints[4].y, -0.25 * after_sharp / 0.1, 1e-9);
+  // A vague fix back on the line moves it little; one past max_lateral_innovation not at all.
+  tracker.correctLateral(1, Pose2(0.0, 0.0, 0.0), 0.5);
+  EXPECT_LT(after_sharp - tracker.pose()->y(), 0.01);
+  EXPECT_GT(after_sharp - tracker.pose()->y(), 0.0);
+  const double before = tracker.pose()->y();
+  tracker.correctLateral(1, Pose2(0.0, -0.9, 0.0), 0.01);
+  EXPECT_EQ(tracker.pose()->y(), before);
+  // Driving makes the sideways estimate uncertain again: the same vague fix then moves it more.
+  tracker.predict(1, Pose2(1.0, 0, 0));
+  const double driven = tracker.pose()->y();
+  tracker.correctLateral(5, Pose2(0.0, 0.0, 0.0), 0.5);
+  EXPECT_GT(driven - tracker.pose()->y(), after_sharp - before);
+}
+
 // Nodes `spacing` apart along x, at 0.2 m/s.
 TopoMap spacedMap(int nodes, double spacing) {
   TopoMap map;

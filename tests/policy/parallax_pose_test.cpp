@@ -1,0 +1,103 @@
+// ParallaxPose on simulator renderings: two map views 0.8 m apart along a free line, and current
+// views displaced from the first by known offsets and turns (with the camera as mapped, and
+// moved on its mount as the degradation suite moves it).
+#include "policy/parallax_pose.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "robots/sim/occupancy_map.h"
+#include "robots/sim/renderer.h"
+#include "robots/sim/world_generator.h"
+
+namespace gnm {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Case {
+  sim::WorldStyle style;
+  CameraModel model;
+  double fov_deg;
+};
+
+class ParallaxPoseInWorlds : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
+  sim::GeneratorOptions g;
+  g.style = GetParam().style;
+  g.seed = 11;
+  const sim::World world = sim::generateWorld(g);
+  const sim::OccupancyMap occupancy(world, sim::BodyBand{});
+  CameraConfig cam;
+  cam.model = GetParam().model;
+  cam.fov_deg = GetParam().fov_deg;
+  cam.mount_height = 0.45;
+  CameraConfig moved = cam;
+  moved.mount_height -= 0.1;
+  moved.pitch_deg += 10;
+  moved.yaw_deg += 5;
+  const sim::Renderer mapped(world, cam), turned(world, moved);
+  const FeatureMatcher matcher(cam);
+  const ParallaxPose parallax(matcher);
+
+  // A start with 1.5 m free ahead.
+  std::optional<Pose2> a_pose;
+  for (double margin = 0.3; !a_pose && margin < 3; margin += 0.1) {
+    const auto p = occupancy.freeStartPose(0.35, margin);
+    if (p && occupancy.freeRun(p->x(), p->y(), p->yaw(), 0.3, 3.0) >= 1.5) a_pose = p;
+  }
+  ASSERT_TRUE(a_pose.has_value());
+  const Pose2 b_in_a(0.5, 0.02, 2 * kDeg);
+  const cv::Mat a = mapped.render(*a_pose), b = mapped.render(*a_pose * b_in_a);
+
+  // Each fix must hold the truth within three of its own standard deviations (the sideways
+  // offset and the turn trade off where the features are at one depth, and the fit says so).
+  auto expectWithin = [](const ParallaxFix& fix, const Pose2& truth, double mount_deg) {
+    EXPECT_NEAR(fix.camera.y(), truth.y(), 3 * fix.lateral_sd + 0.02) << truth.str();
+    EXPECT_NEAR(fix.camera.yaw() / kDeg, truth.yaw() / kDeg + mount_deg,
+                3 * fix.yaw_sd / kDeg + 0.5)
+        << truth.str();
+    EXPECT_NEAR(fix.camera.x(), truth.x(), 0.15) << truth.str();
+    EXPECT_GE(fix.points, 12);
+  };
+  int fixes = 0;
+  for (const Pose2& offset : {Pose2(0.3, 0.15, 4 * kDeg), Pose2(0.1, -0.2, -6 * kDeg),
+                              Pose2(0.5, 0.0, 0.0), Pose2(-0.2, 0.1, -3 * kDeg)}) {
+    const Pose2 now = *a_pose * offset;
+    const auto fix = parallax.estimate(mapped.render(now), a, b, b_in_a);
+    if (!fix) continue;
+    ++fixes;
+    expectWithin(*fix, offset, 0.0);
+    // Turned 5 deg on its mount (and lower, pitched down): the same place, a heading 5 deg left.
+    const auto moved_fix = parallax.estimate(turned.render(now), a, b, b_in_a);
+    ASSERT_TRUE(moved_fix.has_value()) << offset.str();
+    expectWithin(*moved_fix, offset, 5.0);
+  }
+  EXPECT_GE(fixes, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Worlds, ParallaxPoseInWorlds,
+    ::testing::Values(Case{sim::WorldStyle::kOffice, CameraModel::kPinhole, 90.0},
+                      Case{sim::WorldStyle::kOffice, CameraModel::kFisheye, 120.0},
+                      Case{sim::WorldStyle::kWarehouse, CameraModel::kFisheye, 120.0},
+                      Case{sim::WorldStyle::kCorridors, CameraModel::kPinhole, 90.0}));
+
+TEST(ParallaxPose, UnrelatedOrBlankViewsGiveNoFix) {
+  const CameraConfig cam;
+  const FeatureMatcher matcher(cam);
+  const ParallaxPose parallax(matcher);
+  const cv::Mat flat(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
+  EXPECT_FALSE(parallax.estimate(flat, flat, flat, Pose2(0.5, 0, 0)).has_value());
+  cv::Mat noise(120, 160, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  cv::Mat other(120, 160, CV_8UC3);
+  cv::randu(other, 0, 255);
+  EXPECT_FALSE(parallax.estimate(other, noise, noise, Pose2(0.5, 0, 0)).has_value());
+}
+
+}  // namespace
+}  // namespace gnm
