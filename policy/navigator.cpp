@@ -246,6 +246,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   bool may_reach = true;
   if (taught) {
     s.taught_pose = tracker_.pose();
+    s.mount_yaw = tracker_.mountYaw();
     s.taught_remaining = taught->remaining;
     // Reached by the taught geometry: at the path's end (within half a control period's travel)
     // while the localiser agrees the robot is among the last nodes, or the goal's image shares

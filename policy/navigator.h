@@ -101,6 +101,7 @@ struct NavigatorStep {
   std::optional<double> bearing;
   std::optional<Pose2> taught_pose;  // the taught path tracker's pose, when it tracked
   std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
+  double mount_yaw = 0.0;            // rad, + left: the camera's estimated turn on its mount
   double taught_remaining = 0.0;     // metres along the taught path to its end, when tracked
   bool replanned = false;            // a new path was planned this step
   bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back

@@ -105,6 +105,7 @@ std::string RunLog::stepJson(const RunLogStep& s) {
   if (s.taught_pose) {
     pose(j, "taught", *s.taught_pose);
     j.field("taught_remaining", s.taught_remaining);
+    j.field("mount_yaw", s.mount_yaw);
   }
   if (s.parallax) pose(j, "parallax", *s.parallax);
   if (s.bridged) j.field("bridged", true);
@@ -214,7 +215,9 @@ RunLogData RunLog::read(const fs::path& dir) {
     if (n["taught"]) {
       s.taught_pose = readPose(n["taught"], where + ": taught");
       s.taught_remaining = n["taught_remaining"].as<double>(0);
+      s.mount_yaw = n["mount_yaw"].as<double>(0);
     }
+    if (n["parallax"]) s.parallax = readPose(n["parallax"], where + ": parallax");
     s.bridged = n["bridged"].as<bool>(false);
     s.verified = n["verified"].as<bool>(false);
     s.compute_ms = n["compute_ms"].as<double>(0);

@@ -28,6 +28,7 @@ namespace gnm {
 //                  by the CLI for scoring and drawing; the navigator never sees it), bearing
 //                  (rad, when measured), taught [x, y, yaw] and taught_remaining (when the taught
 //                  path was tracked; its frame has the path's first node at the origin),
+//                  mount_yaw (rad, the camera's estimated turn on its mount; with taught),
 //                  parallax [x, y, yaw] (the robot seen from the taught path's reference node,
 //                  when the images fixed it), bridged (true while lost and driving the taught path
 //                  on odometry), verified (true when feature matches overruled the model's place),
@@ -73,6 +74,7 @@ struct RunLogStep {
   std::optional<Pose2> taught_pose;  // the dead-reckoned pose on the taught path (path frame)
   double taught_remaining = 0;       // metres along the taught path to its end
   std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
+  double mount_yaw = 0;              // rad: the camera's estimated turn on its mount
   bool bridged = false;              // lost, driving the taught path on odometry
   bool verified = false;             // feature matches overruled the model's place
   double compute_ms = 0;

@@ -15,7 +15,25 @@ constexpr double kStartLateralSd = 0.1;      // m: where the localiser first put
 
 TaughtPathTracker::TaughtPathTracker(const TopoMap& map, const RobotConfig& robot,
                                      TaughtPathOptions options)
-    : map_(map), robot_(robot), options_(options) {}
+    : map_(map),
+      robot_(robot),
+      options_(options),
+      mount_variance_(options.mount_yaw_sd * options.mount_yaw_sd) {}
+
+void TaughtPathTracker::resetSideways() {
+  lateral_variance_ = kStartLateralSd * kStartLateralSd;
+  lateral_mount_ = 0;
+}
+
+void TaughtPathTracker::driveSideways(double distance) {
+  // A mount turn the heading does not know of moves the robot sideways by its residual per metre:
+  // lateral' = lateral - distance * (mount - estimate).
+  lateral_variance_ += -2 * distance * lateral_mount_ + distance * distance * mount_variance_ +
+                       options_.lateral_drift * options_.lateral_drift * distance;
+  lateral_mount_ -= distance * mount_variance_;
+  if (options_.mount_yaw_sd > 0)
+    mount_variance_ += options_.heading_drift * options_.heading_drift * distance;
+}
 
 void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   // What the old path knew: the node the robot was nearest and its pose from there.
@@ -27,6 +45,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   const std::optional<Pose2> odometry = last_odometry_;
   const double variance = along_variance_;
   const double lateral = lateral_variance_;
+  const double lateral_mount = lateral_mount_;
   const bool heading = heading_initialised_;
   path_ = path;
   carried_ = false;
@@ -66,6 +85,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     last_odometry_ = odometry;
     along_variance_ = variance;
     lateral_variance_ = lateral;
+    lateral_mount_ = lateral_mount;
     heading_initialised_ = heading;
     carried_ = true;
   }
@@ -143,14 +163,13 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
   if (!pose_) {
     pose_ = localisedAt(estimate);
     along_variance_ = localisationVariance(estimate);
-    lateral_variance_ = kStartLateralSd * kStartLateralSd;
+    resetSideways();
   } else {
     const Pose2 step = last_odometry_->relative(odometry);
     pose_ = *pose_ * step;
     along_variance_ +=
         options_.odometry_noise * options_.odometry_noise * step.translation().norm();
-    lateral_variance_ +=
-        options_.lateral_drift * options_.lateral_drift * step.translation().norm();
+    driveSideways(step.translation().norm());
     // Only a step forward corrects: the controller never drives the path backwards, so an
     // estimate that falls back is the localiser's noise or a look-alike (a kidnapped robot's
     // estimate leaves the path, and the path planned from it re-anchors). A weak estimate that
@@ -169,7 +188,7 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
           distance > 3.0 * std::sqrt(along_variance_ + r)) {
         pose_ = measured;
         along_variance_ = r;
-        lateral_variance_ = kStartLateralSd * kStartLateralSd;
+        resetSideways();
         heading_initialised_ = false;
       } else {
         const double gain = along_variance_ / (along_variance_ + r);
@@ -208,7 +227,7 @@ std::optional<std::size_t> TaughtPathTracker::deadReckon(const Pose2& odometry) 
   const Pose2 step = last_odometry_->relative(odometry);
   pose_ = *pose_ * step;
   along_variance_ += options_.odometry_noise * options_.odometry_noise * step.translation().norm();
-  lateral_variance_ += options_.lateral_drift * options_.lateral_drift * step.translation().norm();
+  driveSideways(step.translation().norm());
   last_odometry_ = odometry;
   last_estimate_ = nearestIndex(project(*last_estimate_));
   return last_estimate_;
@@ -223,7 +242,7 @@ std::size_t TaughtPathTracker::nearestIndex(double arc) const {
 
 void TaughtPathTracker::correctHeading(std::size_t reference, double bearing) {
   if (!pose_ || reference >= nodes_.size() || !std::isfinite(bearing)) return;
-  const double measured = nodes_[reference].yaw() - bearing;
+  const double measured = nodes_[reference].yaw() - bearing - mount_yaw_;
   const double innovation = wrapAngle(measured - pose_->yaw());
   if (!heading_initialised_) {
     pose_ = Pose2(pose_->x(), pose_->y(), measured);
@@ -242,10 +261,20 @@ void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot
   const Eigen::Vector2d left(-std::sin(yaw), std::cos(yaw));
   const double innovation = left.dot(measured.translation() - pose_->translation());
   if (!std::isfinite(innovation) || std::abs(innovation) > options_.max_lateral_innovation) return;
-  const double r = lateral_sd * lateral_sd;
-  const double gain = lateral_variance_ / (lateral_variance_ + r);
+  const double s = lateral_variance_ + lateral_sd * lateral_sd;
+  const double gain = lateral_variance_ / s, mount_gain = lateral_mount_ / s;
   const Eigen::Vector2d t = pose_->translation() + gain * innovation * left;
   pose_ = Pose2(t.x(), t.y(), pose_->yaw());
+  if (options_.mount_yaw_sd > 0) {
+    // Never beyond four prior deviations: a turn that large is a wrong map, not a knocked camera.
+    const double bound = 4 * options_.mount_yaw_sd;
+    const double before = mount_yaw_;
+    mount_yaw_ = std::clamp(mount_yaw_ + mount_gain * innovation, -bound, bound);
+    // The heading follows: it was the camera's turn taken for the body's.
+    pose_ = Pose2(pose_->x(), pose_->y(), pose_->yaw() - (mount_yaw_ - before));
+    mount_variance_ -= mount_gain * lateral_mount_;
+  }
+  lateral_mount_ *= 1.0 - gain;
   lateral_variance_ *= 1.0 - gain;
 }
 

@@ -31,8 +31,17 @@ struct TaughtPathOptions {
   // square-root metre driven (a heading error turns into an offset), and a sideways fix against
   // a node's image (ParallaxPose) corrects it; innovations beyond max_lateral_innovation are
   // taken as wrong fixes and ignored.
-  double lateral_drift = 0.1;
+  double lateral_drift = 0.03;
   double max_lateral_innovation = 0.5;  // m
+  // The camera may have turned on its mount since the teach (knocked, re-mounted): the visual
+  // heading is then the camera's, and the body drifts sideways by that turn per metre. The turn
+  // is a state of the sideways filter, with this prior standard deviation (rad; 0: not
+  // estimated); the sideways fixes' drift estimates it, and it is taken out of the heading.
+  double mount_yaw_sd = 0.05;
+  // The heading the odometry integrates drifts too (the visual heading's own errors): the turn
+  // state wanders by this many rad per square-root metre, so it also takes up slow heading
+  // errors, and the sideways fixes weigh recent drift most.
+  double heading_drift = 0.02;
   // The waypoints lead back to the line over this many metres along it (0: at once, to the
   // path's own points).
   double lateral_return = 1.0;  // m
@@ -49,10 +58,12 @@ struct TaughtPathStep {
 
 // Replays the taught traversal's geometry: the nodes' recorded odometry (never ground truth)
 // gives the path's shape and the operator's speed; the robot's pose along it is dead-reckoned
-// from its own odometry, nudged along-track when the localiser moves the estimate, and its
-// heading is corrected by the visual bearing to the nearest node's image (bearing-only teach and
-// repeat, which converges laterally because near features shift with offset). The waypoints it
-// proposes have the model's format, so they blend with the GNM's and go to the same controller.
+// from its own odometry, nudged along-track when the localiser moves the estimate, its heading
+// corrected by the visual bearing to the nearest node's image, and its sideways offset by fixes
+// against that image (ParallaxPose). Sideways, a Kalman filter holds the offset and the camera's
+// turn on its mount, which the visual heading cannot see and the fixes' drift reveals. The
+// waypoints it proposes have the model's format, so they blend with the GNM's and go to the same
+// controller.
 // Nodes joined by a linked edge (another traversal) are taken to be at the same pose.
 class TaughtPathTracker {
  public:
@@ -81,6 +92,9 @@ class TaughtPathTracker {
   // The waypoints (count of them) from the robot's current pose; nullopt when not available.
   std::optional<TaughtPathStep> propose(std::size_t count) const;
 
+  // rad, + left: the camera's estimated turn on its mount against the teach (kept across paths).
+  double mountYaw() const { return mount_yaw_; }
+
   // The robot's pose in the path frame (path[0]'s recorded pose at the origin), when tracking.
   std::optional<Pose2> pose() const { return pose_; }
 
@@ -93,6 +107,9 @@ class TaughtPathTracker {
   std::size_t nearestIndex(double arc) const;
   // Puts the pose on the new path from `from_node`, the pose seen from map node `node`.
   bool carryOver(NodeId node, const Pose2& from_node);
+  // The sideways filter's prediction over `distance` metres driven.
+  void driveSideways(double distance);
+  void resetSideways();
 
   const TopoMap& map_;
   RobotConfig robot_;
@@ -107,6 +124,9 @@ class TaughtPathTracker {
   std::optional<std::size_t> last_estimate_;
   double along_variance_ = 0;    // m^2, of the pose along the path
   double lateral_variance_ = 0;  // m^2, across it
+  double mount_yaw_ = 0;         // rad
+  double mount_variance_ = 0;    // rad^2
+  double lateral_mount_ = 0;     // m rad, their covariance
   double before_first_ = 0;      // m from the node before path[0] in its traversal (0: none)
   bool heading_initialised_ = false;
   bool carried_ = false;  // the pose came over from the previous path; no estimate since

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "robots/sim/occupancy_map.h"
 #include "robots/sim/renderer.h"
@@ -22,6 +23,13 @@ struct Case {
   CameraModel model;
   double fov_deg;
 };
+
+std::string caseName(const ::testing::TestParamInfo<Case>& info) {
+  const char* const styles[] = {"office", "corridors", "warehouse"};
+  const int style = static_cast<int>(info.param.style);
+  return std::string(style < 3 ? styles[style] : "world") + "_" +
+         (info.param.model == CameraModel::kPinhole ? "pinhole" : "fisheye");
+}
 
 class ParallaxPoseInWorlds : public ::testing::TestWithParam<Case> {};
 
@@ -84,7 +92,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{sim::WorldStyle::kOffice, CameraModel::kPinhole, 90.0},
                       Case{sim::WorldStyle::kOffice, CameraModel::kFisheye, 120.0},
                       Case{sim::WorldStyle::kWarehouse, CameraModel::kFisheye, 120.0},
-                      Case{sim::WorldStyle::kCorridors, CameraModel::kPinhole, 90.0}));
+                      Case{sim::WorldStyle::kCorridors, CameraModel::kPinhole, 90.0}),
+    caseName);
 
 TEST(ParallaxPose, UnrelatedOrBlankViewsGiveNoFix) {
   const CameraConfig cam;

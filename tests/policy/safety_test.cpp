@@ -227,7 +227,12 @@ TEST(RunLog, WritesAndReadsBack) {
   meta.frames = true;
   RunLog log(dir, meta);
   s.options.log_frames = true;
-  s.options.annotate = [](RunLogStep& st) { st.true_pose = Pose2(1, 2, 0.5); };
+  s.options.annotate = [](RunLogStep& st) {
+    st.true_pose = Pose2(1, 2, 0.5);
+    st.taught_pose = Pose2(0.5, 0.1, 0.2);
+    st.mount_yaw = 0.03;
+    st.parallax = Pose2(0.1, -0.2, 0.05);
+  };
   const NavigationResult r = runNavigation(s.robot, *s.nav, s.options, &log);
   log.finish(toString(r.outcome), r.reason, r.duration);
   const RunLogData d = RunLog::read(dir);
@@ -238,6 +243,9 @@ TEST(RunLog, WritesAndReadsBack) {
   ASSERT_FALSE(d.steps.empty());
   ASSERT_TRUE(d.steps[0].true_pose);
   EXPECT_NEAR(d.steps[0].true_pose->y(), 2.0, 1e-9);
+  ASSERT_TRUE(d.steps[0].taught_pose && d.steps[0].parallax);
+  EXPECT_NEAR(d.steps[0].mount_yaw, 0.03, 1e-9);
+  EXPECT_NEAR(d.steps[0].parallax->y(), -0.2, 1e-9);
   EXPECT_TRUE(d.steps[0].node);
   EXPECT_EQ(d.events.front().kind, "start");
   EXPECT_EQ(d.events.back().kind, "reached");

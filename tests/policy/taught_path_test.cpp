@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -130,6 +131,39 @@ TEST(TaughtPath, ASidewaysFixMovesThePoseAcrossThePathByItsCertainty) {
   const double driven = tracker.pose()->y();
   tracker.correctLateral(5, Pose2(0.0, 0.0, 0.0), 0.5);
   EXPECT_GT(driven - tracker.pose()->y(), after_sharp - before);
+}
+
+TEST(TaughtPath, SidewaysFixesThatDriftEstimateTheCameraTurnOnItsMount) {
+  // The camera is turned 0.087 rad (5 deg) left on its mount. The visual heading aligns the
+  // camera with the node images, so the body runs 0.087 rad right of the line and drifts right
+  // by that much a metre; odometry sees a straight drive, the bearing sees nothing wrong.
+  const double mount = 0.087;
+  const TopoMap map = straightMap(11);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath(idsOf(map));
+  const Pose2 start(0.1, 0.0, -mount);  // truth, path frame
+  for (int k = 0; k <= 36; ++k) {
+    const Pose2 truth = start * Pose2(0.05 * k, 0, 0);
+    const std::size_t node = static_cast<std::size_t>(std::clamp(truth.x() / 0.2 + 0.5, 1.0, 10.0));
+    tracker.predict(node, Pose2(0.05 * k, 0, 0));
+    tracker.correctHeading(node, 0.0);  // the camera faces the node's way
+    const Pose2 from_node = Pose2(0.2 * static_cast<double>(node), 0, 0).relative(truth);
+    tracker.correctLateral(node, from_node, 0.02);
+  }
+  EXPECT_NEAR(tracker.mountYaw(), mount, 0.02);
+  EXPECT_NEAR(tracker.pose()->yaw(), -mount, 0.02);  // the body's heading, not the camera's
+  // A nominal camera on a straight drive: fixes on the line leave the estimate at zero.
+  TaughtPathTracker nominal(map, robot());
+  nominal.setPath(idsOf(map));
+  for (int k = 0; k <= 36; ++k) {
+    const Pose2 truth = Pose2(0.1 + 0.05 * k, 0, 0);
+    const std::size_t node = static_cast<std::size_t>(std::clamp(truth.x() / 0.2 + 0.5, 1.0, 10.0));
+    nominal.predict(node, Pose2(0.05 * k, 0, 0));
+    nominal.correctHeading(node, 0.0);
+    nominal.correctLateral(node, Pose2(0.2 * static_cast<double>(node), 0, 0).relative(truth),
+                           0.02);
+  }
+  EXPECT_NEAR(nominal.mountYaw(), 0.0, 1e-9);
 }
 
 // Nodes `spacing` apart along x, at 0.2 m/s.
