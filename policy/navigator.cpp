@@ -232,6 +232,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
         // The fit's heading is the camera's alone, free of the offset the median mixes in.
         tracker_.correctHeading(*reference, -fix->camera.yaw());
         tracker_.correctLateral(*reference, robot, fix->lateral_sd);
+        tracker_.correctAlong(*reference, robot, fix->along_sd);
         s.bearing = -fix->camera.yaw();
         s.parallax = robot;
       } else if (const auto b =

@@ -129,6 +129,7 @@ std::optional<ParallaxFix> ParallaxPose::solve(const std::vector<cv::Point3d>& p
   ParallaxFix fix;
   fix.camera = Pose2(planar.x(), planar.y(), std::atan2(-forward[0], forward[2]));
   fix.lateral_sd = std::sqrt(covariance(1, 1));
+  fix.along_sd = std::sqrt(std::max(0.0, covariance(0, 0)));
   fix.yaw_sd = std::sqrt(std::max(0.0, covariance(2, 2)));
   fix.points = n;
   if (fix.lateral_sd > options_.max_lateral_sd) return std::nullopt;

@@ -21,6 +21,7 @@ struct ParallaxPoseOptions {
 struct ParallaxFix {
   Pose2 camera;             // the current camera in map image A's camera frame (x fwd, y left)
   double lateral_sd = 0.0;  // m, of camera.y()
+  double along_sd = 0.0;    // m, of camera.x()
   double yaw_sd = 0.0;      // rad, of camera.yaw()
   int points = 0;           // observations the fix rests on
 };

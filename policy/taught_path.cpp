@@ -278,6 +278,22 @@ void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot
   lateral_variance_ *= 1.0 - gain;
 }
 
+void TaughtPathTracker::correctAlong(std::size_t reference, const Pose2& robot, double along_sd) {
+  if (!pose_ || reference >= nodes_.size() || !(along_sd > 0)) return;
+  const Pose2 measured = nodes_[reference] * robot;
+  const double yaw = nodes_[reference].yaw();
+  const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw));
+  const double innovation = forward.dot(measured.translation() - pose_->translation());
+  const double s = along_variance_ + along_sd * along_sd;
+  if (!std::isfinite(innovation) || (std::abs(innovation) > options_.max_lateral_innovation &&
+                                     std::abs(innovation) > 3 * std::sqrt(s)))
+    return;
+  const double gain = along_variance_ / s;
+  const Eigen::Vector2d t = pose_->translation() + gain * innovation * forward;
+  pose_ = Pose2(t.x(), t.y(), pose_->yaw());
+  along_variance_ *= 1.0 - gain;
+}
+
 std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) const {
   if (!available_ || !pose_ || !last_estimate_) return std::nullopt;
   TaughtPathStep out;

@@ -89,6 +89,10 @@ class TaughtPathTracker {
   // `robot`: the robot's pose seen from path[reference]'s recorded pose, measured from the
   // images with `lateral_sd` (m) sideways; only its sideways component is taken.
   void correctLateral(std::size_t reference, const Pose2& robot, double lateral_sd);
+  // The same fix along the path (`along_sd` m): a Kalman step of the along-track pose, ignored
+  // beyond three standard deviations and max_lateral_innovation (a wrong fix; the localiser's
+  // estimates re-anchor a robot that is really elsewhere).
+  void correctAlong(std::size_t reference, const Pose2& robot, double along_sd);
   // The waypoints (count of them) from the robot's current pose; nullopt when not available.
   std::optional<TaughtPathStep> propose(std::size_t count) const;
 

@@ -68,7 +68,7 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
     EXPECT_NEAR(fix.camera.yaw() / kDeg, truth.yaw() / kDeg + mount_deg,
                 3 * fix.yaw_sd / kDeg + 0.5)
         << truth.str();
-    EXPECT_NEAR(fix.camera.x(), truth.x(), 0.15) << truth.str();
+    EXPECT_NEAR(fix.camera.x(), truth.x(), 3 * fix.along_sd + 0.05) << truth.str();
     EXPECT_GE(fix.points, 12);
   };
   int fixes = 0;

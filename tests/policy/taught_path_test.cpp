@@ -133,6 +133,22 @@ TEST(TaughtPath, ASidewaysFixMovesThePoseAcrossThePathByItsCertainty) {
   EXPECT_GT(driven - tracker.pose()->y(), after_sharp - before);
 }
 
+TEST(TaughtPath, AFixAlongThePathIsAKalmanStepThatIgnoresWildOnes) {
+  const TopoMap map = straightMap(11);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath(idsOf(map));
+  tracker.predict(1, Pose2());  // x 0.1, uniform over the 0.2 m before node 1, floor 0.05 m
+  const double prior = 0.2 * 0.2 / 12 + 0.05 * 0.05;
+  // The images put the robot 0.05 m past node 1 (x 0.25), to within 0.01 m.
+  tracker.correctAlong(1, Pose2(0.05, 0.1, 0.0), 0.01);
+  EXPECT_NEAR(tracker.pose()->x(), 0.1 + 0.15 * prior / (prior + 0.0001), 1e-9);
+  EXPECT_NEAR(tracker.pose()->y(), 0.0, 1e-12);  // sideways is correctLateral's
+  // A sharp fix 0.9 m away is a wrong one.
+  const double before = tracker.pose()->x();
+  tracker.correctAlong(1, Pose2(0.9, 0.0, 0.0), 0.01);
+  EXPECT_EQ(tracker.pose()->x(), before);
+}
+
 TEST(TaughtPath, SidewaysFixesThatDriftEstimateTheCameraTurnOnItsMount) {
   // The camera is turned 0.087 rad (5 deg) left on its mount. The visual heading aligns the
   // camera with the node images, so the body runs 0.087 rad right of the line and drifts right
