@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "core/errors.h"
@@ -346,11 +347,12 @@ std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const c
   // The second view: the next node on the path where it was taught in the same traversal,
   // else the one before.
   const MapNode& a = map_.node(path_[reference]);
+  if (!a.odometry) return std::nullopt;
   const MapNode* b = nullptr;
-  for (const std::size_t k : {reference + 1, reference - 1}) {
+  for (const std::size_t k : {reference + 1, reference > 0 ? reference - 1 : path_.size()}) {
     if (k >= path_.size()) continue;
     const MapNode& n = map_.node(path_[k]);
-    if (n.traversal == a.traversal && n.odometry && a.odometry) {
+    if (n.traversal == a.traversal && n.odometry) {
       b = &n;
       break;
     }
@@ -358,9 +360,14 @@ std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const c
   if (!b) return std::nullopt;
   // The camera as configured on the base: the map was taught with it there.
   const Pose2 mount(robot_.camera.offset.x(), robot_.camera.offset.y(),
-                    robot_.camera.yaw_deg * 3.14159265358979323846 / 180.0);
-  const Pose2 b_in_a = (*a.odometry * mount).relative(*b->odometry * mount);
-  const auto fix = parallax_.estimate(frame, images_.get(a), images_.get(*b), b_in_a);
+                    robot_.camera.yaw_deg * std::numbers::pi / 180.0);
+  // The landmarks depend only on the two map images: kept while the reference stays.
+  if (!landmarks_ || landmarks_->first != std::make_pair(a.id, b->id)) {
+    const Pose2 b_in_a = (*a.odometry * mount).relative(*b->odometry * mount);
+    landmarks_.emplace(std::make_pair(a.id, b->id),
+                       parallax_.landmarks(images_.get(a), images_.get(*b), b_in_a));
+  }
+  const auto fix = parallax_.estimate(frame, landmarks_->second);
   if (fix) robot = mount * fix->camera * mount.inverse();
   return fix;
 }

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/context_buffer.h"
@@ -175,6 +176,8 @@ class Navigator {
   double driven_ = 0;
   double since_fix_ = 0;  // odometry metres since the last localised step
   std::optional<Pose2> last_odometry_;
+  // The parallax landmarks of the last (reference, second view) node pair.
+  std::optional<std::pair<std::pair<NodeId, NodeId>, ParallaxLandmarks>> landmarks_;
 };
 
 }  // namespace gnm

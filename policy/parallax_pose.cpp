@@ -44,37 +44,60 @@ std::optional<cv::Point3d> ParallaxPose::triangulate(const cv::Vec3d& ray_a, con
   return cv::Point3d(p.x(), p.y(), p.z());
 }
 
-std::optional<ParallaxFix> ParallaxPose::estimate(const cv::Mat& current, const cv::Mat& a,
-                                                  const cv::Mat& b, const Pose2& b_in_a) const {
-  const cv::Mat ga = matcher_.grey(a), gb = matcher_.grey(b), gc = matcher_.grey(current);
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(ga, corners, options_.corners, 0.005, 3.0);
-  if (static_cast<int>(corners.size()) < options_.min_points) return std::nullopt;
-  // Tracked forward and back: a corner that does not come back to itself is lost.
-  auto track = [&](const cv::Mat& to, std::vector<cv::Point2f>& out, std::vector<uchar>& ok) {
-    std::vector<cv::Point2f> back;
-    std::vector<uchar> ok_back;
-    std::vector<float> err;
-    const cv::Size window(11, 11);
-    cv::calcOpticalFlowPyrLK(ga, to, corners, out, ok, err, window, 3);
-    cv::calcOpticalFlowPyrLK(to, ga, out, back, ok_back, err, window, 3);
-    for (std::size_t k = 0; k < corners.size(); ++k)
-      ok[k] = ok[k] && ok_back[k] && cv::norm(back[k] - corners[k]) < 0.5;
-  };
-  std::vector<cv::Point2f> in_b, in_c;
-  std::vector<uchar> ok_b, ok_c;
-  track(gb, in_b, ok_b);
-  track(gc, in_c, ok_c);
-  std::vector<cv::Point3d> points;
-  std::vector<cv::Vec3d> rays;
+namespace {
+// Corners tracked from one image into another and back: a corner that does not come back to
+// where it started is lost (ok 0).
+void track(const cv::Mat& from, const std::vector<cv::Point2f>& at, const cv::Mat& to,
+           std::vector<cv::Point2f>& out, std::vector<uchar>& ok) {
+  std::vector<cv::Point2f> back;
+  std::vector<uchar> ok_back;
+  std::vector<float> err;
+  const cv::Size window(11, 11);
+  cv::calcOpticalFlowPyrLK(from, to, at, out, ok, err, window, 3);
+  cv::calcOpticalFlowPyrLK(to, from, out, back, ok_back, err, window, 3);
+  for (std::size_t k = 0; k < at.size(); ++k)
+    ok[k] = ok[k] && ok_back[k] && cv::norm(back[k] - at[k]) < 0.5;
+}
+}  // namespace
+
+ParallaxLandmarks ParallaxPose::landmarks(const cv::Mat& a, const cv::Mat& b,
+                                          const Pose2& b_in_a) const {
+  ParallaxLandmarks out;
+  out.grey_a = matcher_.grey(a);
+  std::vector<cv::Point2f> corners, in_b;
+  std::vector<uchar> ok_b;
+  cv::goodFeaturesToTrack(out.grey_a, corners, options_.corners, 0.005, 3.0);
+  if (corners.empty()) return out;
+  track(out.grey_a, corners, matcher_.grey(b), in_b, ok_b);
   for (std::size_t k = 0; k < corners.size(); ++k) {
-    if (!ok_b[k] || !ok_c[k]) continue;
+    if (!ok_b[k]) continue;
     const auto p = triangulate(matcher_.ray(corners[k]), matcher_.ray(in_b[k]), b_in_a);
     if (!p) continue;
-    points.push_back(*p);
+    out.corners.push_back(corners[k]);
+    out.points.push_back(*p);
+  }
+  return out;
+}
+
+std::optional<ParallaxFix> ParallaxPose::estimate(const cv::Mat& current,
+                                                  const ParallaxLandmarks& map) const {
+  if (static_cast<int>(map.corners.size()) < options_.min_points) return std::nullopt;
+  std::vector<cv::Point2f> in_c;
+  std::vector<uchar> ok_c;
+  track(map.grey_a, map.corners, matcher_.grey(current), in_c, ok_c);
+  std::vector<cv::Point3d> points;
+  std::vector<cv::Vec3d> rays;
+  for (std::size_t k = 0; k < map.corners.size(); ++k) {
+    if (!ok_c[k]) continue;
+    points.push_back(map.points[k]);
     rays.push_back(matcher_.ray(in_c[k]));
   }
   return solve(points, rays);
+}
+
+std::optional<ParallaxFix> ParallaxPose::estimate(const cv::Mat& current, const cv::Mat& a,
+                                                  const cv::Mat& b, const Pose2& b_in_a) const {
+  return estimate(current, landmarks(a, b, b_in_a));
 }
 
 std::optional<ParallaxFix> ParallaxPose::solve(const std::vector<cv::Point3d>& points,

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 #include "core/pose.h"
 #include "policy/feature_matcher.h"
@@ -15,6 +17,14 @@ struct ParallaxPoseOptions {
   double inlier_pixels = 2.5;     // reprojection error above which a match is a mismatch
   double max_lateral_sd = 0.15;   // m: a fix less certain sideways is not returned
   double max_offset = 2.0;        // m: a fix farther from the map image is not believed
+};
+
+// What two map images give every fix against them (ParallaxPose::landmarks): A's corners that
+// tracked into B and triangulated, with their points in A's level camera frame.
+struct ParallaxLandmarks {
+  cv::Mat grey_a;                    // A at the camera's size, the corners' image
+  std::vector<cv::Point2f> corners;  // in A, pixels
+  std::vector<cv::Point3d> points;   // one a corner: x right, y down, z forward (m)
 };
 
 // Where the current camera is, in the plane, relative to the camera that took a map image.
@@ -40,9 +50,12 @@ class ParallaxPose {
  public:
   explicit ParallaxPose(const FeatureMatcher& matcher, ParallaxPoseOptions options = {});
 
-  // `b_in_a`: camera B's pose in camera A's frame (BGR or grey images, any size).
-  // nullopt when too few corners track, triangulate and fit, or the fit is uncertain sideways or
-  // far from A.
+  // `b_in_a`: camera B's pose in camera A's frame (BGR or grey images, any size). The same two
+  // map images give the same landmarks, so a caller fixing many frames against them keeps these.
+  ParallaxLandmarks landmarks(const cv::Mat& a, const cv::Mat& b, const Pose2& b_in_a) const;
+  // nullopt when too few landmarks track into the current frame and fit, or the fit is
+  // uncertain sideways or far from A.
+  std::optional<ParallaxFix> estimate(const cv::Mat& current, const ParallaxLandmarks& map) const;
   std::optional<ParallaxFix> estimate(const cv::Mat& current, const cv::Mat& a, const cv::Mat& b,
                                       const Pose2& b_in_a) const;
 

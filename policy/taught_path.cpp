@@ -253,14 +253,18 @@ void TaughtPathTracker::correctHeading(std::size_t reference, double bearing) {
   pose_ = Pose2(pose_->x(), pose_->y(), pose_->yaw() + options_.heading_gain * innovation);
 }
 
+Eigen::Vector2d TaughtPathTracker::fixInnovation(std::size_t reference, const Pose2& robot) const {
+  const Pose2 measured = nodes_[reference] * robot;
+  // Along (x) and across (y) the path as it runs at the reference node.
+  return nodes_[reference].rotation().transpose() * (measured.translation() - pose_->translation());
+}
+
 void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot,
                                        double lateral_sd) {
   if (!pose_ || reference >= nodes_.size() || !(lateral_sd > 0)) return;
-  const Pose2 measured = nodes_[reference] * robot;
-  const double yaw = nodes_[reference].yaw();
-  const Eigen::Vector2d left(-std::sin(yaw), std::cos(yaw));
-  const double innovation = left.dot(measured.translation() - pose_->translation());
-  if (!std::isfinite(innovation) || std::abs(innovation) > options_.max_lateral_innovation) return;
+  const Eigen::Vector2d left = nodes_[reference].rotation().col(1);
+  const double innovation = fixInnovation(reference, robot).y();
+  if (!std::isfinite(innovation) || std::abs(innovation) > options_.max_fix_innovation) return;
   const double s = lateral_variance_ + lateral_sd * lateral_sd;
   const double gain = lateral_variance_ / s, mount_gain = lateral_mount_ / s;
   const Eigen::Vector2d t = pose_->translation() + gain * innovation * left;
@@ -280,12 +284,10 @@ void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot
 
 void TaughtPathTracker::correctAlong(std::size_t reference, const Pose2& robot, double along_sd) {
   if (!pose_ || reference >= nodes_.size() || !(along_sd > 0)) return;
-  const Pose2 measured = nodes_[reference] * robot;
-  const double yaw = nodes_[reference].yaw();
-  const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw));
-  const double innovation = forward.dot(measured.translation() - pose_->translation());
+  const Eigen::Vector2d forward = nodes_[reference].rotation().col(0);
+  const double innovation = fixInnovation(reference, robot).x();
   const double s = along_variance_ + along_sd * along_sd;
-  if (!std::isfinite(innovation) || (std::abs(innovation) > options_.max_lateral_innovation &&
+  if (!std::isfinite(innovation) || (std::abs(innovation) > options_.max_fix_innovation &&
                                      std::abs(innovation) > 3 * std::sqrt(s)))
     return;
   const double gain = along_variance_ / s;

@@ -29,10 +29,10 @@ struct TaughtPathOptions {
   double weak_variance_scale = 4.0;
   // Sideways, the pose is a Kalman filter too: dead-reckoning loses lateral_drift metres per
   // square-root metre driven (a heading error turns into an offset), and a sideways fix against
-  // a node's image (ParallaxPose) corrects it; innovations beyond max_lateral_innovation are
-  // taken as wrong fixes and ignored.
+  // a node's image (ParallaxPose) corrects it. A fix whose innovation, across or along, is
+  // beyond max_fix_innovation is taken as wrong and ignored (along: and beyond 3 sigma).
   double lateral_drift = 0.03;
-  double max_lateral_innovation = 0.5;  // m
+  double max_fix_innovation = 0.5;  // m
   // The camera may have turned on its mount since the teach (knocked, re-mounted): the visual
   // heading is then the camera's, and the body drifts sideways by that turn per metre. The turn
   // is a state of the sideways filter, with this prior standard deviation (rad; 0: not
@@ -90,7 +90,7 @@ class TaughtPathTracker {
   // images with `lateral_sd` (m) sideways; only its sideways component is taken.
   void correctLateral(std::size_t reference, const Pose2& robot, double lateral_sd);
   // The same fix along the path (`along_sd` m): a Kalman step of the along-track pose, ignored
-  // beyond three standard deviations and max_lateral_innovation (a wrong fix; the localiser's
+  // beyond three standard deviations and max_fix_innovation (a wrong fix; the localiser's
   // estimates re-anchor a robot that is really elsewhere).
   void correctAlong(std::size_t reference, const Pose2& robot, double along_sd);
   // The waypoints (count of them) from the robot's current pose; nullopt when not available.
@@ -113,6 +113,8 @@ class TaughtPathTracker {
   bool carryOver(NodeId node, const Pose2& from_node);
   // The sideways filter's prediction over `distance` metres driven.
   void driveSideways(double distance);
+  // A fix's offset from the pose, along (x) and across (y) the path at the reference node.
+  Eigen::Vector2d fixInnovation(std::size_t reference, const Pose2& robot) const;
   void resetSideways();
 
   const TopoMap& map_;

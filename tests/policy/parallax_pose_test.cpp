@@ -12,6 +12,7 @@
 #include "robots/sim/occupancy_map.h"
 #include "robots/sim/renderer.h"
 #include "robots/sim/world_generator.h"
+#include "tests/support/moved_camera.h"
 
 namespace gnm {
 namespace {
@@ -43,11 +44,7 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
   cam.model = GetParam().model;
   cam.fov_deg = GetParam().fov_deg;
   cam.mount_height = 0.45;
-  CameraConfig moved = cam;
-  moved.mount_height -= 0.1;
-  moved.pitch_deg += 10;
-  moved.yaw_deg += 5;
-  const sim::Renderer mapped(world, cam), turned(world, moved);
+  const sim::Renderer mapped(world, cam), turned(world, test::movedCamera(cam));
   const FeatureMatcher matcher(cam);
   const ParallaxPose parallax(matcher);
 

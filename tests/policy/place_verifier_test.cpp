@@ -8,6 +8,7 @@
 #include "robots/sim/occupancy_map.h"
 #include "robots/sim/renderer.h"
 #include "robots/sim/world_generator.h"
+#include "tests/support/moved_camera.h"
 
 namespace gnm {
 namespace {
@@ -22,11 +23,7 @@ TEST(PlaceVerifier, RecognisesAPlaceSeenWithAMovedCamera) {
   healthy.model = CameraModel::kFisheye;
   healthy.fov_deg = 120;
   healthy.mount_height = 0.45;
-  CameraConfig moved = healthy;
-  moved.mount_height -= 0.1;
-  moved.pitch_deg += 10;
-  moved.yaw_deg += 5;
-  const sim::Renderer map_camera(world, healthy), robot_camera(world, moved);
+  const sim::Renderer map_camera(world, healthy), robot_camera(world, test::movedCamera(healthy));
 
   // Eight places 0.6 m apart along the start pose's heading, as free as the world allows.
   const Pose2 start = *occupancy.freeStartPose(0.3);

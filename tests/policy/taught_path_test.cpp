@@ -119,7 +119,7 @@ TEST(TaughtPath, ASidewaysFixMovesThePoseAcrossThePathByItsCertainty) {
   auto step = tracker.propose(5);
   for (const NormalisedWaypoint& w : step->waypoints) EXPECT_LT(w.y, 0.0);
   EXPECT_NEAR(step->waypoints[4].y, -0.25 * after_sharp / 0.1, 1e-9);
-  // A vague fix back on the line moves it little; one past max_lateral_innovation not at all.
+  // A vague fix back on the line moves it little; one past max_fix_innovation not at all.
   tracker.correctLateral(1, Pose2(0.0, 0.0, 0.0), 0.5);
   EXPECT_LT(after_sharp - tracker.pose()->y(), 0.01);
   EXPECT_GT(after_sharp - tracker.pose()->y(), 0.0);
