@@ -21,6 +21,10 @@ constexpr double kRelocaliseAbove = 15.0;
 constexpr double kLostMargin = 2.0;
 // Enough for any GNM head (the authors' predict 5); the blend uses as many as the model gave.
 constexpr std::size_t kTaughtWaypoints = 8;
+// Fixes from the robot's motion: the frames kept, and how far back a partner frame may be
+// (corners tracked from the map image into both must still find them).
+constexpr std::size_t kMotionFrames = 6;
+constexpr double kMaxMotionBaseline = 0.5;  // m
 
 NavigatorOptions::NavigatorOptions() {
   localizer.relocalise_above = kRelocaliseAbove;
@@ -154,6 +158,7 @@ void Navigator::reset() {
   setPath({});
   last_odometry_.reset();
   since_fix_ = 0;
+  recent_.clear();
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -229,13 +234,14 @@ NavigatorStep Navigator::step(const Frame& frame) {
     const bool weak = !s.verified && !s.bridged && loc.distance > options_.weak_localisation_above;
     if (const auto reference = tracker_.predict(i, frame.odometry, weak)) {
       Pose2 robot;
-      if (const auto fix = parallaxFix(*reference, images.back(), robot)) {
+      if (const auto fix = parallaxFix(*reference, frame, robot)) {
         // The fit's heading is the camera's alone, free of the offset the median mixes in.
         tracker_.correctHeading(*reference, -fix->camera.yaw());
         tracker_.correctLateral(*reference, robot, fix->lateral_sd);
         tracker_.correctAlong(*reference, robot, fix->along_sd);
         s.bearing = -fix->camera.yaw();
         s.parallax = robot;
+        s.parallax_motion = fix->from_motion;
       } else if (const auto b =
                      bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
         tracker_.correctHeading(*reference, b->bearing);
@@ -341,7 +347,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   return s;
 }
 
-std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const cv::Mat& frame,
+std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const Frame& frame,
                                                   Pose2& robot) {
   if (!options_.parallax_fix || path_.size() < 2) return std::nullopt;
   // The second view: the next node on the path where it was taught in the same traversal,
@@ -367,9 +373,29 @@ std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const c
     landmarks_.emplace(std::make_pair(a.id, b->id),
                        parallax_.landmarks(images_.get(a), images_.get(*b), b_in_a));
   }
-  const auto fix = parallax_.estimate(frame, landmarks_->second);
+  auto fix = parallax_.estimate(frame.image, landmarks_->second);
+  if (!fix) {
+    // Map images too far apart to share corners: the structure from the robot's own motion.
+    if (const Frame* previous = motionPartner(frame, mount)) {
+      const Pose2 moved = (previous->odometry * mount).relative(frame.odometry * mount);
+      fix = parallax_.estimateFromMotion(previous->image, frame.image, moved, landmarks_->second,
+                                         motion_evidence_);
+    }
+  }
+  recent_.push_back(frame);
+  if (recent_.size() > kMotionFrames) recent_.pop_front();
   if (fix) robot = mount * fix->camera * mount.inverse();
   return fix;
+}
+
+const Frame* Navigator::motionPartner(const Frame& frame, const Pose2& mount) const {
+  const Pose2 camera = frame.odometry * mount;
+  for (auto it = recent_.rbegin(); it != recent_.rend(); ++it) {
+    const double apart = (it->odometry * mount).relative(camera).translation().norm();
+    if (apart > kMaxMotionBaseline) return nullptr;  // farther back only gets farther
+    if (apart >= parallax_.options().min_baseline) return &*it;
+  }
+  return nullptr;
 }
 
 bool Navigator::seesGoal(const cv::Mat& frame) {

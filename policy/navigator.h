@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <deque>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
@@ -102,6 +103,7 @@ struct NavigatorStep {
   std::optional<double> bearing;
   std::optional<Pose2> taught_pose;  // the taught path tracker's pose, when it tracked
   std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
+  bool parallax_motion = false;      // that fix's structure came from the robot's own motion
   double mount_yaw = 0.0;            // rad, + left: the camera's estimated turn on its mount
   double taught_remaining = 0.0;     // metres along the taught path to its end, when tracked
   bool replanned = false;            // a new path was planned this step
@@ -152,7 +154,9 @@ class Navigator {
   VelocityCommand capStep(VelocityCommand command) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
   bool seesGoal(const cv::Mat& frame);
-  std::optional<ParallaxFix> parallaxFix(std::size_t reference, const cv::Mat& frame, Pose2& robot);
+  std::optional<ParallaxFix> parallaxFix(std::size_t reference, const Frame& frame, Pose2& robot);
+  // The newest earlier frame far enough from `frame` for structure from the robot's motion.
+  const Frame* motionPartner(const Frame& frame, const Pose2& mount) const;
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -178,6 +182,9 @@ class Navigator {
   std::optional<Pose2> last_odometry_;
   // The parallax landmarks of the last (reference, second view) node pair.
   std::optional<std::pair<std::pair<NodeId, NodeId>, ParallaxLandmarks>> landmarks_;
+  std::deque<Frame> recent_;  // the last few frames, newest last, for fixes from motion
+  // The camera's direction of travel so far: its turn on the mount, which stays.
+  MotionEvidence motion_evidence_;
 };
 
 }  // namespace gnm

@@ -157,6 +157,7 @@ class Loop {
       rec.taught_pose = step.taught_pose;
       rec.taught_remaining = step.taught_remaining;
       rec.parallax = step.parallax;
+      rec.parallax_motion = step.parallax_motion;
       rec.mount_yaw = step.mount_yaw;
       rec.bridged = step.bridged;
       rec.verified = step.verified;

@@ -108,6 +108,7 @@ std::string RunLog::stepJson(const RunLogStep& s) {
     j.field("mount_yaw", s.mount_yaw);
   }
   if (s.parallax) pose(j, "parallax", *s.parallax);
+  if (s.parallax_motion) j.field("parallax_motion", true);
   if (s.bridged) j.field("bridged", true);
   if (s.verified) j.field("verified", true);
   j.field("compute_ms", s.compute_ms).endObject();
@@ -218,6 +219,7 @@ RunLogData RunLog::read(const fs::path& dir) {
       s.mount_yaw = n["mount_yaw"].as<double>(0);
     }
     if (n["parallax"]) s.parallax = readPose(n["parallax"], where + ": parallax");
+    s.parallax_motion = n["parallax_motion"].as<bool>(false);
     s.bridged = n["bridged"].as<bool>(false);
     s.verified = n["verified"].as<bool>(false);
     s.compute_ms = n["compute_ms"].as<double>(0);

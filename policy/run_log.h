@@ -30,9 +30,10 @@ namespace gnm {
 //                  path was tracked; its frame has the path's first node at the origin),
 //                  mount_yaw (rad, the camera's estimated turn on its mount; with taught),
 //                  parallax [x, y, yaw] (the robot seen from the taught path's reference node,
-//                  when the images fixed it), bridged (true while lost and driving the taught path
-//                  on odometry), verified (true when feature matches overruled the model's place),
-//                  compute_ms.
+//                  when the images fixed it; parallax_motion true when the fix's structure came
+//                  from the robot's own last frames rather than two map images), bridged (true
+//                  while lost and driving the taught path on odometry), verified (true when feature
+//                  matches overruled the model's place), compute_ms.
 //   events.jsonl   one JSON object an event: t, kind, message.
 //   frames/        (optional) NNNNNN.png, the camera frame of each step, by seq.
 //
@@ -74,6 +75,7 @@ struct RunLogStep {
   std::optional<Pose2> taught_pose;  // the dead-reckoned pose on the taught path (path frame)
   double taught_remaining = 0;       // metres along the taught path to its end
   std::optional<Pose2> parallax;     // the robot from the reference node's pose, when fixed
+  bool parallax_motion = false;      // that fix's structure came from the robot's own motion
   double mount_yaw = 0;              // rad: the camera's estimated turn on its mount
   bool bridged = false;              // lost, driving the taught path on odometry
   bool verified = false;             // feature matches overruled the model's place

@@ -47,6 +47,8 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   const double lateral = lateral_variance_;
   const double lateral_mount = lateral_mount_;
   const bool heading = heading_initialised_;
+  const double since_fix = since_fix_;
+  since_fix_ = std::numeric_limits<double>::infinity();
   path_ = path;
   carried_ = false;
   pose_.reset();
@@ -87,6 +89,7 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     lateral_variance_ = lateral;
     lateral_mount_ = lateral_mount;
     heading_initialised_ = heading;
+    since_fix_ = since_fix;
     carried_ = true;
   }
 }
@@ -163,12 +166,14 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
   if (!pose_) {
     pose_ = localisedAt(estimate);
     along_variance_ = localisationVariance(estimate);
+    since_fix_ = std::numeric_limits<double>::infinity();
     resetSideways();
   } else {
     const Pose2 step = last_odometry_->relative(odometry);
     pose_ = *pose_ * step;
     along_variance_ +=
         options_.odometry_noise * options_.odometry_noise * step.translation().norm();
+    since_fix_ += step.translation().norm();
     driveSideways(step.translation().norm());
     // Only a step forward corrects: the controller never drives the path backwards, so an
     // estimate that falls back is the localiser's noise or a look-alike (a kidnapped robot's
@@ -181,13 +186,15 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
     const bool forward = carried_ || estimate > *last_estimate_;
     const Pose2 measured = localisedAt(estimate);
     const Pose2 offset = measured.relative(*pose_);
-    if (forward && !(weak && offset.x() > 0)) {
-      const double r = localisationVariance(estimate) * (weak ? options_.weak_variance_scale : 1.0);
-      const double distance = offset.translation().norm();
-      if (!weak && distance > options_.reanchor_distance &&
-          distance > 3.0 * std::sqrt(along_variance_ + r)) {
+    const double r = localisationVariance(estimate) * (weak ? options_.weak_variance_scale : 1.0);
+    const double distance = offset.translation().norm();
+    const bool outlier = distance > 3.0 * std::sqrt(along_variance_ + r);
+    const bool fixed = since_fix_ < options_.fix_holds;
+    if (forward && !(weak && offset.x() > 0) && !(fixed && outlier)) {
+      if (!weak && distance > options_.reanchor_distance && outlier) {
         pose_ = measured;
         along_variance_ = r;
+        since_fix_ = std::numeric_limits<double>::infinity();
         resetSideways();
         heading_initialised_ = false;
       } else {
@@ -227,6 +234,7 @@ std::optional<std::size_t> TaughtPathTracker::deadReckon(const Pose2& odometry) 
   const Pose2 step = last_odometry_->relative(odometry);
   pose_ = *pose_ * step;
   along_variance_ += options_.odometry_noise * options_.odometry_noise * step.translation().norm();
+  since_fix_ += step.translation().norm();
   driveSideways(step.translation().norm());
   last_odometry_ = odometry;
   last_estimate_ = nearestIndex(project(*last_estimate_));
@@ -280,6 +288,7 @@ void TaughtPathTracker::correctLateral(std::size_t reference, const Pose2& robot
   }
   lateral_mount_ *= 1.0 - gain;
   lateral_variance_ *= 1.0 - gain;
+  since_fix_ = 0;
 }
 
 void TaughtPathTracker::correctAlong(std::size_t reference, const Pose2& robot, double along_sd) {
@@ -294,6 +303,7 @@ void TaughtPathTracker::correctAlong(std::size_t reference, const Pose2& robot, 
   const Eigen::Vector2d t = pose_->translation() + gain * innovation * forward;
   pose_ = Pose2(t.x(), t.y(), pose_->yaw());
   along_variance_ *= 1.0 - gain;
+  since_fix_ = 0;
 }
 
 std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) const {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -27,6 +28,12 @@ struct TaughtPathOptions {
   // through a moved camera) is this many times less certain, never re-anchors, and is ignored
   // where it puts the robot behind its pose.
   double weak_variance_scale = 4.0;
+  // A pose that a fix against a map image corrected (correctLateral or correctAlong) within
+  // this many metres driven is geometry, not the model's guess: a localiser estimate beyond three
+  // standard deviations of it is then a look-alike and is ignored, re-anchoring or not
+  // (0: never). A robot really moved elsewhere stops getting fixes and is re-anchored once it
+  // has driven this far.
+  double fix_holds = 1.0;  // m
   // Sideways, the pose is a Kalman filter too: dead-reckoning loses lateral_drift metres per
   // square-root metre driven (a heading error turns into an offset), and a sideways fix against
   // a node's image (ParallaxPose) corrects it. A fix whose innovation, across or along, is
@@ -136,6 +143,8 @@ class TaughtPathTracker {
   double before_first_ = 0;      // m from the node before path[0] in its traversal (0: none)
   bool heading_initialised_ = false;
   bool carried_ = false;  // the pose came over from the previous path; no estimate since
+  // m driven since a fix was last taken (infinite: none)
+  double since_fix_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace gnm

@@ -84,6 +84,70 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
   EXPECT_GE(fixes, 3);
 }
 
+TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNothing) {
+  sim::GeneratorOptions g;
+  g.style = GetParam().style;
+  g.seed = 12;
+  const sim::World world = sim::generateWorld(g);
+  const sim::OccupancyMap occupancy(world, sim::BodyBand{});
+  CameraConfig cam;
+  cam.model = GetParam().model;
+  cam.fov_deg = GetParam().fov_deg;
+  cam.mount_height = 0.45;
+  const sim::Renderer mapped(world, cam), turned(world, test::movedCamera(cam));
+  const FeatureMatcher matcher(cam);
+  const ParallaxPose parallax(matcher);
+
+  std::optional<Pose2> a_pose;
+  for (double margin = 0.3; !a_pose && margin < 3; margin += 0.1) {
+    const auto p = occupancy.freeStartPose(0.35, margin);
+    if (p && occupancy.freeRun(p->x(), p->y(), p->yaw(), 0.3, 3.0) >= 1.5) a_pose = p;
+  }
+  ASSERT_TRUE(a_pose.has_value());
+  // The second map view is blank: no corner of A triangulates with it.
+  const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
+  const ParallaxLandmarks map =
+      parallax.landmarks(mapped.render(*a_pose), blank, Pose2(0.8, 0.0, 0.0));
+  EXPECT_TRUE(map.corners.empty());
+  ASSERT_GE(map.detected.size(), 50u);
+
+  // Each step: the frame before, 0.2 m back along the robot's heading and a little turned.
+  const Pose2 moved(0.2, 0.0, 2 * kDeg);
+  int fixes = 0, moved_fixes = 0;
+  MotionEvidence nominal_motion, moved_motion;
+  for (const Pose2& offset : {Pose2(0.3, 0.15, 4 * kDeg), Pose2(0.1, -0.2, -6 * kDeg),
+                              Pose2(0.4, 0.0, 0.0), Pose2(-0.2, 0.1, -3 * kDeg)}) {
+    const Pose2 now = *a_pose * offset, before = now * moved.inverse();
+    EXPECT_FALSE(parallax.estimate(mapped.render(now), map).has_value());
+    const auto fix = parallax.estimateFromMotion(mapped.render(before), mapped.render(now), moved,
+                                                 map, nominal_motion);
+    if (fix) {
+      ++fixes;
+      EXPECT_NEAR(fix->camera.y(), offset.y(), 3 * fix->lateral_sd + 0.02) << offset.str();
+      EXPECT_NEAR(fix->camera.x(), offset.x(), 3 * fix->along_sd + 0.05) << offset.str();
+      EXPECT_NEAR(fix->camera.yaw() / kDeg, offset.yaw() / kDeg, 3 * fix->yaw_sd / kDeg + 0.5)
+          << offset.str();
+    }
+    // Moved on its mount: the motion's direction is measured, so the offset holds; the heading
+    // is the camera's, 5 deg left.
+    const auto moved_fix = parallax.estimateFromMotion(turned.render(before), turned.render(now),
+                                                       moved, map, moved_motion);
+    if (moved_fix) {
+      ++moved_fixes;
+      EXPECT_NEAR(moved_fix->camera.y(), offset.y(), 3 * moved_fix->lateral_sd + 0.02)
+          << offset.str();
+      EXPECT_NEAR(moved_fix->camera.yaw() / kDeg, offset.yaw() / kDeg + 5.0,
+                  3 * moved_fix->yaw_sd / kDeg + 1.0)
+          << offset.str();
+    }
+  }
+  EXPECT_GE(fixes, 3);
+  EXPECT_GE(moved_fixes, 2);
+  // Standing still there is no baseline and no fix.
+  const cv::Mat here = mapped.render(*a_pose * Pose2(0.2, 0, 0));
+  EXPECT_FALSE(parallax.estimateFromMotion(here, here, Pose2(), map, nominal_motion).has_value());
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Worlds, ParallaxPoseInWorlds,
     ::testing::Values(Case{sim::WorldStyle::kOffice, CameraModel::kPinhole, 90.0},

@@ -232,6 +232,7 @@ TEST(RunLog, WritesAndReadsBack) {
     st.taught_pose = Pose2(0.5, 0.1, 0.2);
     st.mount_yaw = 0.03;
     st.parallax = Pose2(0.1, -0.2, 0.05);
+    st.parallax_motion = true;
   };
   const NavigationResult r = runNavigation(s.robot, *s.nav, s.options, &log);
   log.finish(toString(r.outcome), r.reason, r.duration);
@@ -246,6 +247,7 @@ TEST(RunLog, WritesAndReadsBack) {
   ASSERT_TRUE(d.steps[0].taught_pose && d.steps[0].parallax);
   EXPECT_NEAR(d.steps[0].mount_yaw, 0.03, 1e-9);
   EXPECT_NEAR(d.steps[0].parallax->y(), -0.2, 1e-9);
+  EXPECT_TRUE(d.steps[0].parallax_motion);
   EXPECT_TRUE(d.steps[0].node);
   EXPECT_EQ(d.events.front().kind, "start");
   EXPECT_EQ(d.events.back().kind, "reached");

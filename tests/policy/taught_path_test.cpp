@@ -294,6 +294,26 @@ TEST(TaughtPath, AWeakEstimateLeansLessAndNeverReanchors) {
   EXPECT_LT(weak, 1.6);
 }
 
+TEST(TaughtPath, APoseFixedByTheImagesIgnoresAFarEstimateUntilTheFixesStop) {
+  // The robot drives 1 m with the localiser in step and a fix along the path at 0.6 m; then a
+  // strong estimate claims a node 2 m on, which would re-anchor a pose without fixes.
+  const TopoMap map = straightMap(31);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath(idsOf(map));
+  tracker.predict(1, Pose2());  // at 0.1 m
+  for (int k = 1; k <= 5; ++k) {
+    tracker.predict(1 + k, Pose2(0.2 * k, 0, 0));
+    if (k == 3) tracker.correctAlong(3, Pose2(0.1, 0.0, 0.0), 0.02);  // 0.1 m past node 3
+  }
+  const double x = tracker.pose()->x();
+  tracker.predict(16, Pose2(1.0, 0, 0));  // 0.4 m since the fix
+  EXPECT_EQ(tracker.pose()->x(), x);
+  // Without fixes for fix_holds metres, the same claim re-anchors.
+  for (int k = 6; k <= 10; ++k) tracker.predict(6, Pose2(0.2 * k, 0, 0));
+  tracker.predict(21, Pose2(2.0, 0, 0));  // node 21 at 4.2 m: halfway back is 4.1 m
+  EXPECT_NEAR(tracker.pose()->x(), 4.1, 1e-9);
+}
+
 TEST(TaughtPath, ANewPathKeepsThePoseWhereTheMapJoinsThem) {
   const TopoMap map = straightMap(11);
   TaughtPathTracker tracker(map, robot());
