@@ -1,7 +1,7 @@
-# The degradations on five more worlds, for the six robots of degradations_validation.yaml (one
-# route each): worlds no gain or rule was ever chosen on. Session 7 diagnosed its changes on
-# degradations_validation's worlds, so that suite is no longer an unbiased check; this one is,
-# until it too is used to tune.
+# The degradations on five more worlds (1501-1505, route seed 7), for the six robots of
+# degradations_validation.yaml. Made in session 7 as a check on worlds nothing had been tuned
+# on; its moved-camera failures were then diagnosed, and one change (the median bearing no
+# longer sets the first heading) came from them, so degradations_unseen.yaml is the clean check.
 #
 #   gnm eval examples/eval/degradations_fresh.yaml --out runs/degradations_fresh
 format: gnm-eval/1
