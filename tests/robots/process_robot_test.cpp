@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 
 #include "core/errors.h"
 #include "tests/robots/driver_test_support.h"
@@ -62,13 +63,19 @@ TEST(ProcessRobot, FramesOdometryAndCommandsFlowThroughTheProtocol) {
     }
     EXPECT_GT(robot.odometry().x(), 0.01);
     EXPECT_GT(robot.odometry().yaw(), 0.01);
-    // Frames come at the config's 10 Hz, not the bridge's 20 (no upper bound: a loaded machine,
-    // or a sanitizer build, delays the bridge's frames, which says nothing of the driver).
+    // Frames come at the config's 10 Hz, not the bridge's 20, on average: after a late frame the
+    // driver may deliver the next one half a period on (HardwareRobot::nextFrame), so one gap
+    // alone can be the bridge's. No upper bound: a loaded machine, or a sanitizer build, delays
+    // the bridge's frames, which says nothing of the driver.
     const auto a = robot.nextFrame(1.0);
-    const auto c = robot.nextFrame(1.0);
-    ASSERT_TRUE(a && c);
-    EXPECT_GE(c->stamp - a->stamp, 0.075);
-    EXPECT_EQ(c->sequence, a->sequence + 1);
+    std::optional<Frame> c;
+    for (int i = 0; i < 4; ++i) {
+      c = robot.nextFrame(1.0);
+      ASSERT_TRUE(c);
+    }
+    ASSERT_TRUE(a);
+    EXPECT_GE((c->stamp - a->stamp) / 4, 0.075);
+    EXPECT_EQ(c->sequence, a->sequence + 4);
     // Commands are clamped to max_v / max_w before they go out.
     robot.command({2.0, 0.0, -5.0});
   }
