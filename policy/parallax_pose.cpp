@@ -174,16 +174,17 @@ std::optional<ParallaxFix> ParallaxPose::estimateFromMotion(const cv::Mat& previ
   // A's corners into the previous frame, and from there into the current one: the step
   // between the robot's frames is short, so those tracks are the sharpest, and the two frames'
   // geometry rests on them.
+  const cv::Mat grey_previous = matcher_.grey(previous);
   std::vector<cv::Point2f> in_p, in_c;
   std::vector<uchar> ok_p, ok_c;
-  track(map.grey_a, map.detected, matcher_.grey(previous), in_p, ok_p);
+  track(map.grey_a, map.detected, grey_previous, in_p, ok_p);
   std::vector<cv::Point2f> corners, from_p;
   for (std::size_t k = 0; k < map.detected.size(); ++k) {
     if (!ok_p[k]) continue;
     corners.push_back(map.detected[k]);
     from_p.push_back(in_p[k]);
   }
-  track(matcher_.grey(previous), from_p, matcher_.grey(current), in_c, ok_c);
+  track(grey_previous, from_p, matcher_.grey(current), in_c, ok_c);
   std::vector<cv::Vec3d> rays_a, rays_p, rays_c;
   for (std::size_t k = 0; k < corners.size(); ++k) {
     if (!ok_c[k]) continue;
@@ -219,15 +220,15 @@ std::optional<ParallaxFix> ParallaxPose::estimateFromMotion(const cv::Mat& previ
   // is only as sure as its depth: an error of one pixel in the short baseline's parallax (alpha)
   // moves it along its ray, which A, off that ray by an angle beta, sees as beta / alpha pixels.
   const cv::Vec3d a_centre = -(a->rotation.t() * a->translation);
+  auto angle = [](const cv::Vec3d& u, const cv::Vec3d& v) {
+    return std::acos(std::clamp(u.dot(v) / (cv::norm(u) * cv::norm(v)), -1.0, 1.0));
+  };
   std::vector<cv::Point3d> in_a;
   std::vector<double> weights;
   for (const cv::Point3d& p : a->inliers) {
     const cv::Vec3d x(p.x, p.y, p.z);
     const cv::Vec3d q = a->rotation * x + a->translation;
     in_a.emplace_back(q[0], q[1], q[2]);
-    auto angle = [](const cv::Vec3d& u, const cv::Vec3d& v) {
-      return std::acos(std::clamp(u.dot(v) / (cv::norm(u) * cv::norm(v)), -1.0, 1.0));
-    };
     const double ratio = angle(x - a_centre, x) / std::max(angle(x - centre, x), 1e-6);
     weights.push_back(1.0 / (1.0 + ratio * ratio));
   }

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "robots/sim/occupancy_map.h"
@@ -32,28 +34,52 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
          (info.param.model == CameraModel::kPinhole ? "pinhole" : "fisheye");
 }
 
+// A generated world of the case's style, rendered by the camera as mapped and as moved on its
+// mount, and a pose for map image A with 1.5 m free ahead (none where the world has none).
+struct Scene {
+  static sim::World generated(const Case& c, std::uint64_t seed) {
+    sim::GeneratorOptions g;
+    g.style = c.style;
+    g.seed = seed;
+    return sim::generateWorld(g);
+  }
+  static CameraConfig camera(const Case& c) {
+    CameraConfig cam;
+    cam.model = c.model;
+    cam.fov_deg = c.fov_deg;
+    cam.mount_height = 0.45;
+    return cam;
+  }
+  static std::optional<Pose2> freeAhead(const sim::World& world) {
+    const sim::OccupancyMap occupancy(world, sim::BodyBand{});
+    for (double margin = 0.3; margin < 3; margin += 0.1) {
+      const auto p = occupancy.freeStartPose(0.35, margin);
+      if (p && occupancy.freeRun(p->x(), p->y(), p->yaw(), 0.3, 3.0) >= 1.5) return p;
+    }
+    return std::nullopt;
+  }
+
+  Scene(const Case& c, std::uint64_t seed)
+      : world(generated(c, seed)),
+        cam(camera(c)),
+        mapped(world, cam),
+        turned(world, test::movedCamera(cam)),
+        a_pose(freeAhead(world)) {}
+
+  const sim::World world;
+  const CameraConfig cam;
+  const sim::Renderer mapped, turned;
+  const std::optional<Pose2> a_pose;
+};
+
 class ParallaxPoseInWorlds : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
-  sim::GeneratorOptions g;
-  g.style = GetParam().style;
-  g.seed = 11;
-  const sim::World world = sim::generateWorld(g);
-  const sim::OccupancyMap occupancy(world, sim::BodyBand{});
-  CameraConfig cam;
-  cam.model = GetParam().model;
-  cam.fov_deg = GetParam().fov_deg;
-  cam.mount_height = 0.45;
-  const sim::Renderer mapped(world, cam), turned(world, test::movedCamera(cam));
-  const FeatureMatcher matcher(cam);
+  const Scene scene(GetParam(), 11);
+  const sim::Renderer &mapped = scene.mapped, &turned = scene.turned;
+  const FeatureMatcher matcher(scene.cam);
   const ParallaxPose parallax(matcher);
-
-  // A start with 1.5 m free ahead.
-  std::optional<Pose2> a_pose;
-  for (double margin = 0.3; !a_pose && margin < 3; margin += 0.1) {
-    const auto p = occupancy.freeStartPose(0.35, margin);
-    if (p && occupancy.freeRun(p->x(), p->y(), p->yaw(), 0.3, 3.0) >= 1.5) a_pose = p;
-  }
+  const auto& a_pose = scene.a_pose;
   ASSERT_TRUE(a_pose.has_value());
   const Pose2 b_in_a(0.5, 0.02, 2 * kDeg);
   const cv::Mat a = mapped.render(*a_pose), b = mapped.render(*a_pose * b_in_a);
@@ -85,24 +111,11 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
 }
 
 TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNothing) {
-  sim::GeneratorOptions g;
-  g.style = GetParam().style;
-  g.seed = 12;
-  const sim::World world = sim::generateWorld(g);
-  const sim::OccupancyMap occupancy(world, sim::BodyBand{});
-  CameraConfig cam;
-  cam.model = GetParam().model;
-  cam.fov_deg = GetParam().fov_deg;
-  cam.mount_height = 0.45;
-  const sim::Renderer mapped(world, cam), turned(world, test::movedCamera(cam));
-  const FeatureMatcher matcher(cam);
+  const Scene scene(GetParam(), 12);
+  const sim::Renderer &mapped = scene.mapped, &turned = scene.turned;
+  const FeatureMatcher matcher(scene.cam);
   const ParallaxPose parallax(matcher);
-
-  std::optional<Pose2> a_pose;
-  for (double margin = 0.3; !a_pose && margin < 3; margin += 0.1) {
-    const auto p = occupancy.freeStartPose(0.35, margin);
-    if (p && occupancy.freeRun(p->x(), p->y(), p->yaw(), 0.3, 3.0) >= 1.5) a_pose = p;
-  }
+  const auto& a_pose = scene.a_pose;
   ASSERT_TRUE(a_pose.has_value());
   // The second map view is blank: no corner of A triangulates with it.
   const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
