@@ -35,7 +35,8 @@ std::string caseName(const ::testing::TestParamInfo<Case>& info) {
 }
 
 // A generated world of the case's style, rendered by the camera as mapped and as moved on its
-// mount, and a pose for map image A with 1.5 m free ahead (none where the world has none).
+// mount, a pose for map image A with 1.5 m free ahead (none where the world has none), and the
+// ParallaxPose under test.
 struct Scene {
   static sim::World generated(const Case& c, std::uint64_t seed) {
     sim::GeneratorOptions g;
@@ -64,25 +65,26 @@ struct Scene {
         cam(camera(c)),
         mapped(world, cam),
         turned(world, test::movedCamera(cam)),
-        a_pose(freeAhead(world)) {}
+        a_pose(freeAhead(world)),
+        matcher(cam),
+        parallax(matcher) {}
 
   const sim::World world;
   const CameraConfig cam;
   const sim::Renderer mapped, turned;
   const std::optional<Pose2> a_pose;
+  const FeatureMatcher matcher;
+  const ParallaxPose parallax;  // with the mapped camera's model
 };
 
 class ParallaxPoseInWorlds : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
   const Scene scene(GetParam(), 11);
-  const sim::Renderer &mapped = scene.mapped, &turned = scene.turned;
-  const FeatureMatcher matcher(scene.cam);
-  const ParallaxPose parallax(matcher);
-  const auto& a_pose = scene.a_pose;
-  ASSERT_TRUE(a_pose.has_value());
+  ASSERT_TRUE(scene.a_pose.has_value());
   const Pose2 b_in_a(0.5, 0.02, 2 * kDeg);
-  const cv::Mat a = mapped.render(*a_pose), b = mapped.render(*a_pose * b_in_a);
+  const cv::Mat a = scene.mapped.render(*scene.a_pose),
+                b = scene.mapped.render(*scene.a_pose * b_in_a);
 
   // Each fix must hold the truth within three of its own standard deviations (the sideways
   // offset and the turn trade off where the features are at one depth, and the fit says so).
@@ -97,13 +99,13 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
   int fixes = 0;
   for (const Pose2& offset : {Pose2(0.3, 0.15, 4 * kDeg), Pose2(0.1, -0.2, -6 * kDeg),
                               Pose2(0.5, 0.0, 0.0), Pose2(-0.2, 0.1, -3 * kDeg)}) {
-    const Pose2 now = *a_pose * offset;
-    const auto fix = parallax.estimate(mapped.render(now), a, b, b_in_a);
+    const Pose2 now = *scene.a_pose * offset;
+    const auto fix = scene.parallax.estimate(scene.mapped.render(now), a, b, b_in_a);
     if (!fix) continue;
     ++fixes;
     expectWithin(*fix, offset, 0.0);
     // Turned 5 deg on its mount (and lower, pitched down): the same place, a heading 5 deg left.
-    const auto moved_fix = parallax.estimate(turned.render(now), a, b, b_in_a);
+    const auto moved_fix = scene.parallax.estimate(scene.turned.render(now), a, b, b_in_a);
     ASSERT_TRUE(moved_fix.has_value()) << offset.str();
     expectWithin(*moved_fix, offset, 5.0);
   }
@@ -112,28 +114,24 @@ TEST_P(ParallaxPoseInWorlds, SeparatesTheSidewaysOffsetFromTheTurn) {
 
 TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNothing) {
   const Scene scene(GetParam(), 12);
-  const sim::Renderer &mapped = scene.mapped, &turned = scene.turned;
-  const FeatureMatcher matcher(scene.cam);
-  const ParallaxPose parallax(matcher);
-  const auto& a_pose = scene.a_pose;
-  ASSERT_TRUE(a_pose.has_value());
+  ASSERT_TRUE(scene.a_pose.has_value());
   // The second map view is blank: no corner of A triangulates with it.
   const cv::Mat blank(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
   const ParallaxLandmarks map =
-      parallax.landmarks(mapped.render(*a_pose), blank, Pose2(0.8, 0.0, 0.0));
+      scene.parallax.landmarks(scene.mapped.render(*scene.a_pose), blank, Pose2(0.8, 0.0, 0.0));
   EXPECT_TRUE(map.corners.empty());
   ASSERT_GE(map.detected.size(), 50u);
 
-  // Each step: the frame before, 0.2 m back along the robot's heading and a little turned.
+  // Each step: the frame before, 0.2 m back along the robot's heading and a little scene.turned.
   const Pose2 moved(0.2, 0.0, 2 * kDeg);
   int fixes = 0, moved_fixes = 0;
   MotionEvidence nominal_motion, moved_motion;
   for (const Pose2& offset : {Pose2(0.3, 0.15, 4 * kDeg), Pose2(0.1, -0.2, -6 * kDeg),
                               Pose2(0.4, 0.0, 0.0), Pose2(-0.2, 0.1, -3 * kDeg)}) {
-    const Pose2 now = *a_pose * offset, before = now * moved.inverse();
-    EXPECT_FALSE(parallax.estimate(mapped.render(now), map).has_value());
-    const auto fix = parallax.estimateFromMotion(mapped.render(before), mapped.render(now), moved,
-                                                 map, nominal_motion);
+    const Pose2 now = *scene.a_pose * offset, before = now * moved.inverse();
+    EXPECT_FALSE(scene.parallax.estimate(scene.mapped.render(now), map).has_value());
+    const auto fix = scene.parallax.estimateFromMotion(
+        scene.mapped.render(before), scene.mapped.render(now), moved, map, nominal_motion);
     if (fix) {
       ++fixes;
       EXPECT_NEAR(fix->camera.y(), offset.y(), 3 * fix->lateral_sd + 0.02) << offset.str();
@@ -143,8 +141,8 @@ TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNot
     }
     // Moved on its mount: the motion's direction is measured, so the offset holds; the heading
     // is the camera's, 5 deg left.
-    const auto moved_fix = parallax.estimateFromMotion(turned.render(before), turned.render(now),
-                                                       moved, map, moved_motion);
+    const auto moved_fix = scene.parallax.estimateFromMotion(
+        scene.turned.render(before), scene.turned.render(now), moved, map, moved_motion);
     if (moved_fix) {
       ++moved_fixes;
       EXPECT_NEAR(moved_fix->camera.y(), offset.y(), 3 * moved_fix->lateral_sd + 0.02)
@@ -157,8 +155,9 @@ TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNot
   EXPECT_GE(fixes, 3);
   EXPECT_GE(moved_fixes, 2);
   // Standing still there is no baseline and no fix.
-  const cv::Mat here = mapped.render(*a_pose * Pose2(0.2, 0, 0));
-  EXPECT_FALSE(parallax.estimateFromMotion(here, here, Pose2(), map, nominal_motion).has_value());
+  const cv::Mat here = scene.mapped.render(*scene.a_pose * Pose2(0.2, 0, 0));
+  EXPECT_FALSE(
+      scene.parallax.estimateFromMotion(here, here, Pose2(), map, nominal_motion).has_value());
 }
 
 INSTANTIATE_TEST_SUITE_P(
