@@ -176,6 +176,7 @@ EpisodeResult runEpisode(const EpisodeSpec& spec, const TeachRun& teach, GnmMode
   }
   Robot& r = *robot_ptr;
   const GroundTruth& gt = *groundTruthOf(r);
+  const double start_clearance = gt.clearance();
 
   RunLogMeta meta;
   meta.robot = robot.name;
@@ -228,6 +229,7 @@ EpisodeResult runEpisode(const EpisodeSpec& spec, const TeachRun& teach, GnmMode
   res.steps = nav.steps;
   res.step_ms = nav.steps ? compute_ms / nav.steps : 0.0;
   res.start = *so.start;
+  res.start_clearance = start_clearance;
   res.map_nodes = setup.map().nodeCount();
   return res;
 }

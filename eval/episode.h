@@ -76,16 +76,17 @@ struct EpisodeSpec {
 struct EpisodeResult {
   std::string outcome;  // the navigation run's (reached, collision, time_limit, ...)
   std::string reason;
-  bool reached = false;  // the navigator stopped, saying it was at the goal
-  bool success = false;  // reached, and truly within success_radius of the goal pose
+  bool reached = false;       // the navigator stopped, saying it was at the goal
+  bool success = false;       // reached, and truly within success_radius of the goal pose
   double final_distance = 0;  // metres from the goal pose at the end (ground truth)
   double progress = 0;        // fraction of the teach route covered toward the goal
   std::size_t collisions = 0;
   double path_ratio = 0;  // metres driven over the teach route's length
   double time = 0;        // robot seconds
   std::size_t steps = 0;
-  double step_ms = 0;  // mean navigator step time (localise + act)
-  Pose2 start;         // true start pose, noise included
+  double step_ms = 0;          // mean navigator step time (localise + act)
+  Pose2 start;                 // true start pose, noise included
+  double start_clearance = 0;  // metres from the body's edge to the nearest obstacle there
   std::size_t map_nodes = 0;
 };
 

@@ -22,8 +22,7 @@ constexpr int kRouteAttempts = 5;
 
 std::string episodeId(const std::string& world, const std::string& robot, int route,
                       const std::string& degradation, Method m) {
-  return world + "/" + robot + "/r" + std::to_string(route) + "/" + degradation + "/" +
-         toString(m);
+  return world + "/" + robot + "/r" + std::to_string(route) + "/" + degradation + "/" + toString(m);
 }
 
 std::string fileSafe(std::string s) {
@@ -269,6 +268,7 @@ std::string EvalReport::json() const {
     j.field("steps", static_cast<long long>(r.steps)).field("step_ms", r.step_ms);
     j.field("route_length", e.teach_length).field("map_nodes", static_cast<long long>(r.map_nodes));
     j.key("start").numbers({r.start.x(), r.start.y(), r.start.yaw()});
+    j.field("start_clearance", r.start_clearance);
     j.field("run_log", e.run_dir.string()).endObject();
   }
   j.endArray().endObject();
