@@ -47,6 +47,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.bearing_gain = 0.0;
   o.taught_path_weight = 0.0;
   o.max_step = 0.0;
+  o.cautious_start = 0.0;
   o.bridge_lost = 0.0;
   o.verify_matches = 0;
   o.parallax_fix = false;
@@ -74,8 +75,8 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
     throw std::invalid_argument("Navigator: close and goal thresholds must be > 0");
   if (!(options_.taught_path_weight >= 0 && options_.taught_path_weight <= 1))
     throw std::invalid_argument("Navigator: taught_path_weight must be in [0, 1]");
-  if (!(options_.max_step >= 0) || !(options_.bridge_lost >= 0))
-    throw std::invalid_argument("Navigator: max_step and bridge_lost must be >= 0");
+  if (!(options_.max_step >= 0) || !(options_.bridge_lost >= 0) || !(options_.cautious_start >= 0))
+    throw std::invalid_argument("Navigator: max_step, bridge_lost and cautious_start must be >= 0");
 }
 
 void Navigator::setGoal(NodeId goal) {
@@ -159,6 +160,9 @@ void Navigator::reset() {
   last_odometry_.reset();
   since_fix_ = 0;
   recent_.clear();
+  place_confirmed_ = false;
+  fixed_this_run_ = false;
+  driven_this_run_ = 0;
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -183,6 +187,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
     const double moved = (frame.odometry.translation() - last_odometry_->translation()).norm();
     driven_ += moved;
     since_fix_ += moved;
+    driven_this_run_ += moved;
   }
   last_odometry_ = frame.odometry;
   buffer_.push(frame);
@@ -214,6 +219,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   } else {
     since_fix_ = 0;
     here = *loc.node;
+    if (s.verified || loc.distance <= options_.weak_localisation_above) place_confirmed_ = true;
   }
   if (std::find(path_.begin(), path_.end(), here) == path_.end()) {
     const auto planned = planner_.plan(here, goal_);
@@ -242,6 +248,8 @@ NavigatorStep Navigator::step(const Frame& frame) {
         s.bearing = -fix->camera.yaw();
         s.parallax = robot;
         s.parallax_motion = fix->from_motion;
+        place_confirmed_ = true;
+        fixed_this_run_ = true;
       } else if (const auto b =
                      bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
         tracker_.correctHeading(*reference, b->bearing);
@@ -258,17 +266,22 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.taught_remaining = taught->remaining;
     // Reached by the taught geometry: at the path's end (within half a control period's travel)
     // while the localiser agrees the robot is among the last nodes, or the goal's image shares
-    // as many feature matches with the frame as a verified place needs.
+    // as many feature matches with the frame as a verified place needs. Only where something
+    // has confirmed a place this run: a path dead-reckoned from a blind model's guess ends
+    // wherever that guess put it, and in the open the goal's far scenery matches from metres
+    // away (a Tello 4.2 m short, campus_1504, degradations_fresh).
     const double step_m = options_.max_step > 0
                               ? std::min(options_.max_step, robot_.metresPerWaypointUnit())
                               : robot_.metresPerWaypointUnit();
     may_reach = taught->remaining <= std::max(0.5, 3 * step_m);
-    if (path_.back() == goal_ && taught->remaining <= std::max(0.05, 0.5 * step_m) &&
-        (i + 3 >= path_.size() || seesGoal(images.back()))) {
-      s.reached = true;
-      s.subgoal = goal_;
-      s.subgoal_distance = loc.distance;
-      return s;
+    if (path_.back() == goal_ && taught->remaining <= std::max(0.05, 0.5 * step_m)) {
+      if (place_confirmed_ && (i + 3 >= path_.size() || seesGoal(images.back()))) {
+        s.reached = true;
+        s.subgoal = goal_;
+        s.subgoal_distance = loc.distance;
+        return s;
+      }
+      s.unconfirmed_end = true;
     }
   }
 
@@ -342,8 +355,10 @@ NavigatorStep Navigator::step(const Frame& frame) {
       w.sin_yaw = std::sin(yaw);
     }
   }
+  const bool cautious = !fixed_this_run_ && driven_this_run_ < options_.cautious_start;
   s.command =
-      capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_));
+      capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_),
+              cautious ? 0.5 * options_.max_step : options_.max_step);
   return s;
 }
 
@@ -422,10 +437,10 @@ bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {
   return true;
 }
 
-VelocityCommand Navigator::capStep(VelocityCommand command) const {
-  if (options_.max_step <= 0) return command;
+VelocityCommand Navigator::capStep(VelocityCommand command, double max_step) const {
+  if (max_step <= 0) return command;
   const double speed = std::hypot(command.v, command.vy);
-  const double cap = options_.max_step * robot_.frame_rate;
+  const double cap = max_step * robot_.frame_rate;
   if (speed <= cap) return command;
   const double scale = cap / speed;  // the same path, slower: curvature is kept
   command.v *= scale;

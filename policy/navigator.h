@@ -70,6 +70,10 @@ struct NavigatorOptions {
   // a robot that moves farther than this between frames outruns its own localisation (a Jackal
   // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
   double max_step = 0.25;
+  // A run starts where the robot was put, which the map has not confirmed: until the first
+  // sideways fix against a map image, for at most this many metres, half max_step a period
+  // (0: off). A start off the taught line is measured, and corrected, before it is driven far.
+  double cautious_start = 0.5;  // m
   // While the localiser is lost, keep driving the taught path on odometry alone for up to this
   // many metres since the last localised step (0: stop at once; the safety monitor counts the
   // lost steps after that). Bridges short dropouts: glare, a passer-by, a moved camera.
@@ -107,9 +111,12 @@ struct NavigatorStep {
   double mount_yaw = 0.0;            // rad, + left: the camera's estimated turn on its mount
   double taught_remaining = 0.0;     // metres along the taught path to its end, when tracked
   bool replanned = false;            // a new path was planned this step
-  bool gated = false;         // the localiser's estimate ran ahead of odometry and was held back
-  bool bridged = false;       // lost, but driving the taught path on odometry (bridge_lost)
-  bool verified = false;      // feature matches overruled the model's place (verify_matches)
+  bool gated = false;     // the localiser's estimate ran ahead of odometry and was held back
+  bool bridged = false;   // lost, but driving the taught path on odometry (bridge_lost)
+  bool verified = false;  // feature matches overruled the model's place (verify_matches)
+  // At the taught path's end, but nothing in the run has confirmed where the robot is (no fix
+  // against a map image, no verified place, no confident localisation): not called reached.
+  bool unconfirmed_end = false;
   std::size_t remaining = 0;  // nodes left on the path after the estimate
 };
 
@@ -151,7 +158,7 @@ class Navigator {
   std::vector<NormalisedWaypoint> toWaypoints(const GnmPrediction& p) const;
   void setPath(std::vector<NodeId> path);
   bool gate(Localization& loc);
-  VelocityCommand capStep(VelocityCommand command) const;
+  VelocityCommand capStep(VelocityCommand command, double max_step) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
   bool seesGoal(const cv::Mat& frame);
   std::optional<ParallaxFix> parallaxFix(std::size_t reference, const Frame& frame, Pose2& robot);
@@ -185,6 +192,11 @@ class Navigator {
   std::deque<Frame> recent_;  // the last few frames, newest last, for fixes from motion
   // The camera's direction of travel so far: its turn on the mount, which stays.
   MotionEvidence motion_evidence_;
+  // Something other than dead reckoning from a guess has placed the robot since the run began.
+  bool place_confirmed_ = false;
+  // For the cautious start: whether a sideways fix was taken this run, and metres driven.
+  bool fixed_this_run_ = false;
+  double driven_this_run_ = 0;
 };
 
 }  // namespace gnm

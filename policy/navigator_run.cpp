@@ -78,6 +78,7 @@ class Loop {
     event("start", "goal node " + std::to_string(nav_.goal()) +
                        (nav_.hasGoalImage() ? " (goal image)" : ""));
     bool late = false;
+    warned_unconfirmed_ = false;
     while (true) {
       if (o_.interrupt && o_.interrupt->load())
         return end(RunOutcome::kInterrupted, "interrupted (Ctrl-C): the robot was stopped");
@@ -139,6 +140,12 @@ class Loop {
       ++result_.steps;
       if (step.localization.node) result_.last_node = step.localization.node;
       if (step.replanned) event("plan", std::to_string(step.remaining) + " nodes to the goal");
+      if (step.unconfirmed_end && !warned_unconfirmed_) {
+        warned_unconfirmed_ = true;
+        event("info",
+              "at the taught path's end, but no image has confirmed where the robot is: not "
+              "called reached");
+      }
 
       RunLogStep rec;
       rec.t = frame->stamp - t0_;
@@ -220,6 +227,7 @@ class Loop {
   SafetyMonitor safety_;
   double t0_ = 0;
   NavigationResult result_;
+  bool warned_unconfirmed_ = false;  // the unconfirmed end was reported
 };
 
 }  // namespace

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "mapping/node_embeddings.h"
 #include "policy/navigator_run.h"
 #include "robots/controllers/authors_controller.h"
@@ -86,6 +90,52 @@ TEST(Navigator, ReachesAGoalImage) {
   const NavigationResult r = runNavigation(s.robot, *s.nav, o, nullptr);
   EXPECT_EQ(r.outcome, RunOutcome::kReached) << r.reason;
   EXPECT_GE(s.robot.position, 5u);
+}
+
+TEST(Navigator, ATaughtPathEndsTheRunOnlyWhereSomethingConfirmedThePlace) {
+  // A model blind to this camera scores every node weakly (the right one too), and these tiny
+  // images give no fix and no feature match: driving the taught path to its end is dead
+  // reckoning from a guess, which must not be called arriving.
+  Scene blind;
+  blind.model.inner.noise = 12.0f;  // above weak_localisation_above, under relocalise_above
+  blind.nav->setGoal(blind.ids[8]);
+  NavigationRunOptions o;
+  o.safety.time_limit = 30;
+  std::vector<RunLogEvent> events;
+  o.on_event = [&](const RunLogEvent& e) { events.push_back(e); };
+  const NavigationResult r = runNavigation(blind.robot, *blind.nav, o, nullptr);
+  EXPECT_NE(r.outcome, RunOutcome::kReached) << r.reason;
+  EXPECT_EQ(blind.robot.calls.back(), 's');
+  EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const RunLogEvent& e) {
+    return e.message.find("no image has confirmed") != std::string::npos;
+  }));
+  // The same map and run with a model that places the robot confidently: reached.
+  Scene sighted;
+  sighted.nav->setGoal(sighted.ids[8]);
+  EXPECT_EQ(runNavigation(sighted.robot, *sighted.nav, o, nullptr).outcome, RunOutcome::kReached);
+}
+
+TEST(Navigator, StartsAtHalfTheStepCapUntilAFixOrHalfAMetre) {
+  // These images give no fix, so the first half metre is driven at half max_step a period.
+  Scene s;
+  NavigatorOptions o;
+  o.max_step = 0.04;  // m a period: 0.16 m/s at 4 Hz, under the robot's 0.2 m/s
+  Navigator nav(s.fake.map, s.fake.images, s.model, *s.embeddings, s.controller, s.robot.config(),
+                o);
+  nav.setGoal(s.ids.back());
+  NavigatorStep st;
+  for (int i = 0; i < 3; ++i) st = nav.step(*s.robot.nextFrame(1));
+  ASSERT_TRUE(st.ready);
+  EXPECT_GT(st.command.v, 0.0);
+  EXPECT_LE(st.command.v, 0.5 * o.max_step * s.robot.config().frame_rate + 1e-9);
+  s.robot.command(st.command);
+  st = nav.step(*s.robot.nextFrame(1));  // the fake robot moved a whole metre
+  EXPECT_GT(st.command.v, 0.5 * o.max_step * s.robot.config().frame_rate + 1e-9);
+  EXPECT_LE(st.command.v, o.max_step * s.robot.config().frame_rate + 1e-9);
+  o.cautious_start = -1;
+  EXPECT_THROW(Navigator(s.fake.map, s.fake.images, s.model, *s.embeddings, s.controller,
+                         s.robot.config(), o),
+               std::invalid_argument);
 }
 
 TEST(Navigator, UnknownGoalNodeIsAnInputError) {
