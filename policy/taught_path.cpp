@@ -190,7 +190,11 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
     const double distance = offset.translation().norm();
     const bool outlier = distance > 3.0 * std::sqrt(along_variance_ + r);
     const bool fixed = since_fix_ < options_.fix_holds;
-    if (forward && !(weak && offset.x() > 0) && !(fixed && outlier)) {
+    // The same holds for a strong estimate whose node is ahead of the last one but whose place
+    // is far behind the pose (the pose ran ahead of the estimates on odometry): re-anchoring
+    // there would drive the path again, so only a carried-over path's first estimate may.
+    const bool far_behind = !carried_ && distance > options_.reanchor_distance && offset.x() > 0;
+    if (forward && !(weak && offset.x() > 0) && !(fixed && outlier) && !(far_behind && outlier)) {
       if (!weak && distance > options_.reanchor_distance && outlier) {
         pose_ = measured;
         along_variance_ = r;

@@ -229,6 +229,23 @@ TEST(TaughtPath, AnEstimateThatFallsBackChangesNothing) {
   EXPECT_NEAR(tracker.pose()->x(), 0.8, 1e-9);
 }
 
+TEST(TaughtPath, AStrongEstimateFarBehindThePoseDoesNotPullItBack) {
+  // The robot drove 2 m on odometry while the localiser stayed at node 1; then it names node 3,
+  // ahead of node 1 but 1.6 m behind the pose: a look-alike (a warehouse's shelves), which
+  // re-anchoring would make the robot drive again.
+  const TopoMap map = straightMap(21);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath(idsOf(map));
+  for (int k = 0; k <= 40; ++k) tracker.predict(1, Pose2(0.05 * k, 0, 0));
+  const double ahead = tracker.pose()->x();
+  ASSERT_NEAR(ahead, 2.1, 1e-6);
+  tracker.predict(3, Pose2(2.05, 0, 0));
+  EXPECT_NEAR(tracker.pose()->x(), ahead + 0.05, 1e-6);
+  // One far ahead of the pose still re-anchors it (the robot is not where odometry says).
+  tracker.predict(20, Pose2(2.1, 0, 0));
+  EXPECT_NEAR(tracker.pose()->x(), 3.9, 1e-6);  // halfway back to node 19
+}
+
 TEST(TaughtPath, DeadReckoningFollowsTheRobotAlongThePath) {
   const TopoMap map = straightMap(21);
   TaughtPathTracker tracker(map, robot());
