@@ -281,7 +281,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
         s.subgoal_distance = loc.distance;
         return s;
       }
-      s.unconfirmed_end = true;
+      s.unconfirmed_end = !place_confirmed_;
     }
   }
 

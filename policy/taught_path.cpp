@@ -194,7 +194,7 @@ std::optional<std::size_t> TaughtPathTracker::predict(std::size_t estimate, cons
     // is far behind the pose (the pose ran ahead of the estimates on odometry): re-anchoring
     // there would drive the path again, so only a carried-over path's first estimate may.
     const bool far_behind = !carried_ && distance > options_.reanchor_distance && offset.x() > 0;
-    if (forward && !(weak && offset.x() > 0) && !(fixed && outlier) && !(far_behind && outlier)) {
+    if (forward && !(weak && offset.x() > 0) && !(outlier && (fixed || far_behind))) {
       if (!weak && distance > options_.reanchor_distance && outlier) {
         pose_ = measured;
         along_variance_ = r;
