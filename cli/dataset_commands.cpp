@@ -50,8 +50,23 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
   collect->add_option("--jpeg-quality", o->jpeg_quality, "JPEG quality of the frames")
       ->check(CLI::Range(10, 100))
       ->capture_default_str();
+  auto mount_jitter = std::make_shared<std::vector<double>>();
+  collect
+      ->add_option("--mount-jitter", *mount_jitter,
+                   "H,P,Y: each drive's camera mount differs from the robot's by up to H metres "
+                   "of height, P degrees of pitch and Y of yaw (a third keep the robot's)")
+      ->delimiter(',')
+      ->expected(3);
+  collect->add_flag("--second-view", o->second_view,
+                    "Also render every frame from a second mount, drawn the same way, into "
+                    "<trajectory>/view/ (cross-mount pairs for the distance model)");
   collect->add_flag("--json", *json, "Print the summary as JSON");
-  collect->callback([&ctx, o, robots, json] {
+  collect->callback([&ctx, o, robots, json, mount_jitter] {
+    if (!mount_jitter->empty()) {
+      o->mount_height_jitter = (*mount_jitter)[0];
+      o->mount_pitch_jitter_deg = (*mount_jitter)[1];
+      o->mount_yaw_jitter_deg = (*mount_jitter)[2];
+    }
     ctx.run = [&ctx, o, robots, json] {
       RobotCatalog catalog;
       for (const auto& r : *robots) o->robots.push_back(catalog.load(r));

@@ -431,6 +431,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--negatives", type=int, default=2,
                    help="negative goals per observation (default 2)")
     p.add_argument("--seed", type=int, default=1234, help="evaluation-set seed (default 1234)")
+    p.add_argument("--cross-view", action="store_true",
+                   help="goals from the trajectories' second camera mount (view/): distances "
+                        "across two placements of the camera, as a map recorded with one and a "
+                        "robot driving with another")
     p.add_argument("--on-bad-data", choices=gnm_dataset.BAD_DATA_CHOICES, default="stop",
                    help="skip or stop at a bad trajectory (default stop)")
     p.add_argument("--cache-dir", default="auto",
@@ -462,7 +466,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                       threads=args.threads, quiet=True)
         sampler = gnm_dataset.Sampler(data, k, predictor.len_traj_pred, normalised,
                                       min_history=gnm_dataset.EVAL_MIN_HISTORY)
-        ev = gnm_dataset.build_eval_set(sampler, args.max_obs, args.negatives, args.seed)
+        ev = gnm_dataset.build_eval_set(sampler, args.max_obs, args.negatives, args.seed,
+                                        cross_view=args.cross_view)
     except gnm_dataset.DataError as e:
         print(f"eval_offline: error: {e}", file=sys.stderr)
         return 2
@@ -479,7 +484,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         "context_size": k,
         "waypoint_units": "normalised (metric_waypoint_spacing)" if normalised else "metres",
         "eval_set": {"observations": int(len(ev.obs_traj)), "pairs": int(len(ev.goal_frame)),
-                     "negatives_per_obs": args.negatives, "seed": args.seed},
+                     "negatives_per_obs": args.negatives, "seed": args.seed,
+                     "cross_view": args.cross_view},
         "skipped": data.skipped,
         **result,
     }

@@ -7,6 +7,9 @@ Layout (the format of the GNM / ViNT public datasets, and what ``gnm dataset col
     DATA/<dataset>/<trajectory>/0.jpg, 1.jpg, ..., T-1.jpg, traj_data.pkl
     DATA/splits/<dataset>/train/traj_names.txt one trajectory folder name a line
     DATA/splits/<dataset>/test/traj_names.txt
+    DATA/<dataset>/<trajectory>/view/0.jpg, ...  optional: the same poses seen from another
+                                               camera mount (``gnm dataset collect
+                                               --second-view``), for cross-mount distance pairs
 
 ``traj_data.pkl`` is a pickled dict {"position": float array [T, 2] (world x, y in metres),
 "yaw": float array [T] (radians)}, one entry per frame, frames sampled at the dataset's frame
@@ -71,6 +74,7 @@ CONFIG_FILE = "data_config.yaml"
 SPLITS_DIR = "splits"
 TRAJ_NAMES = "traj_names.txt"
 TRAJ_DATA = "traj_data.pkl"
+VIEW_DIR = "view"
 MAX_DIST = 20                    # distance labels 0..20; negatives are labelled 20
 ACTION_RANGE = (2, 10)           # action loss on positives this many samples ahead (inclusive)
 CLOSE_MAX = 10                   # pairwise accuracy: a close goal is <= 10 ahead ...
@@ -371,6 +375,7 @@ class Trajectory:
     folder: str
     start: int            # row of frame 0 in SplitData.frames
     length: int
+    view_start: int = -1  # row of frame 0's second view (view/0.jpg), -1 without one
 
 
 @dataclass
@@ -397,31 +402,43 @@ class SplitData:
         for i, s in enumerate(self.specs):
             trajs = [t for t in self.trajectories if t.dataset == i]
             frames = sum(t.length for t in trajs)
+            views = sum(1 for t in trajs if t.view_start >= 0)
             parts.append(f"{s.name} ({len(trajs)} trajectories, {frames} frames, "
-                         f"{s.metric_waypoint_spacing:g} m/sample)")
+                         f"{s.metric_waypoint_spacing:g} m/sample"
+                         f"{f', {views} with a second view' if views else ''})")
         return "; ".join(parts)
+
+
+def has_view(folder: str) -> bool:
+    return os.path.isdir(os.path.join(folder, VIEW_DIR))
 
 
 def _traj_signature(folder: str, length: int) -> List:
     """Cheap change detector: folder and pickle mtimes / sizes, number of frames."""
     st = os.stat(folder)
     pk = os.stat(os.path.join(folder, TRAJ_DATA))
-    return [int(st.st_mtime_ns), int(pk.st_mtime_ns), int(pk.st_size), int(length)]
+    sig = [int(st.st_mtime_ns), int(pk.st_mtime_ns), int(pk.st_size), int(length)]
+    return sig + ["view"] if has_view(folder) else sig   # (keys without views are unchanged)
 
 
 def _decode_trajectory(folder: str, length: int, image_size: Tuple[int, int],
                        method: str) -> np.ndarray:
-    out = np.empty((length, image_size[1], image_size[0], 3), np.uint8)
-    for i in range(length):
-        path = os.path.join(folder, f"{i}.jpg")
+    """[length, H, W, 3] frames, followed by as many of view/ when the trajectory has them."""
+    views = has_view(folder)
+    out = np.empty((length * (2 if views else 1), image_size[1], image_size[0], 3), np.uint8)
+    for j in range(len(out)):
+        i = j % length
+        path = os.path.join(folder, VIEW_DIR, f"{i}.jpg") if j >= length else \
+            os.path.join(folder, f"{i}.jpg")
         if not os.path.isfile(path):
             raise DataError(f"{path}: missing image (traj_data.pkl has {length} poses, so "
-                            f"0.jpg .. {length - 1}.jpg are expected)")
+                            f"0.jpg .. {length - 1}.jpg are expected"
+                            f"{' here and in ' + VIEW_DIR + '/' if views else ''})")
         try:
             rgb = gnm_preprocess.load_image_rgb(path)
         except gnm_preprocess.ImageError as e:
             raise DataError(str(e)) from None
-        out[i] = preprocess_uint8(rgb, image_size, method)
+        out[j] = preprocess_uint8(rgb, image_size, method)
     return out
 
 
@@ -494,12 +511,14 @@ def load_split(specs: Sequence[DatasetSpec], split: str, image_size: Tuple[int, 
         ds_index = len(kept_specs)
         kept_specs.append(spec)
         for (name, folder, pos, yaw), arr in frames:
-            trajectories.append(Trajectory(ds_index, name, folder, row, len(pos)))
+            copies = len(arr) // len(pos)     # 2 where the frames have a second view
+            trajectories.append(Trajectory(ds_index, name, folder, row, len(pos),
+                                           row + len(pos) if copies == 2 else -1))
             chunks.append(arr)
-            positions.append(pos)
-            yaws.append(yaw)
-            owners.append(np.full(len(pos), ds_index, np.int32))
-            row += len(pos)
+            positions.append(np.concatenate([pos] * copies))
+            yaws.append(np.concatenate([yaw] * copies))
+            owners.append(np.full(len(arr), ds_index, np.int32))
+            row += len(arr)
     if not trajectories:
         raise DataError(f"no usable trajectory in the '{split}' split of "
                         f"{', '.join(s.name for s in specs)}")
@@ -536,7 +555,7 @@ def _load_frames(spec, split, good, image_size, preprocess, on_bad_data, skipped
     if path and os.path.isfile(path):
         try:
             arr = np.load(path)
-            lengths = [len(g[2]) for g in good]
+            lengths = [len(g[2]) * (2 if has_view(g[1]) else 1) for g in good]
             if arr.shape == (sum(lengths), image_size[1], image_size[0], 3):
                 out, row = [], 0
                 for g, n in zip(good, lengths):
@@ -606,8 +625,12 @@ class Sampler:
     def __init__(self, data: SplitData, context_size: int = 5, len_traj_pred: int = 5,
                  normalised: bool = True, negative_prob: float = 0.05,
                  max_dist: int = MAX_DIST, action_range: Tuple[int, int] = ACTION_RANGE,
-                 turn_threshold_deg: float = 15.0, min_history: Optional[int] = None) -> None:
+                 turn_threshold_deg: float = 15.0, min_history: Optional[int] = None,
+                 cross_view_prob: float = 0.0) -> None:
         self.data = data
+        # Share of positive samples whose goal and observation come from two camera mounts
+        # (where the trajectory has a second view; which side gets it is a coin flip).
+        self.cross_view_prob = cross_view_prob
         self.k = context_size
         self.L = len_traj_pred
         self.normalised = normalised
@@ -638,6 +661,7 @@ class Sampler:
         self.traj_start = np.array([t.start for t in data.trajectories], np.int64)
         self.traj_len = np.array([t.length for t in data.trajectories], np.int64)
         self.traj_ds = np.array([t.dataset for t in data.trajectories], np.int64)
+        self.traj_view = np.array([t.view_start for t in data.trajectories], np.int64)
         self.ds_trajs = [np.flatnonzero(self.traj_ds == i) for i in range(len(data.specs))]
 
     def __len__(self) -> int:
@@ -703,6 +727,14 @@ class Sampler:
         actions = self.action_labels(traj, t)
         final_dyaw = np.arctan2(actions[:, -1, 3], actions[:, -1, 2])
         index = np.concatenate([self.context_index(traj, t), goal[:, None]], 1)
+        if self.cross_view_prob > 0:
+            cross = (self.traj_view[traj] >= 0) & ~negative & (rng.random(n) < self.cross_view_prob)
+            shift = self.traj_view[traj] - self.traj_start[traj]
+            goal_side = rng.random(n) < 0.5
+            rows = np.flatnonzero(cross & goal_side)
+            index[rows, -1] += shift[rows]
+            rows = np.flatnonzero(cross & ~goal_side)
+            index[rows, :-1] += shift[rows, None]
         return Batch(index, dist, actions, mask, np.abs(final_dyaw) > self.turn_threshold,
                      negative)
 
@@ -729,13 +761,24 @@ class EvalSet:
 
 
 def build_eval_set(sampler: Sampler, max_obs: int = 200, negatives: int = 2,
-                   seed: int = 1234) -> EvalSet:
-    """Choose up to max_obs observations (preferring ones with all 21 goals ahead), seeded."""
+                   seed: int = 1234, cross_view: bool = False) -> EvalSet:
+    """Choose up to max_obs observations (preferring ones with all 21 goals ahead), seeded.
+
+    cross_view: only trajectories with a second view, and every positive goal is taken from
+    that view (the observation from the frames): distances across two camera mounts.
+    """
     rng = np.random.default_rng(seed)
     full = sampler.max_goal(sampler.sample_traj, sampler.sample_time) >= sampler.max_dist
+    if cross_view:
+        viewed = sampler.traj_view[sampler.sample_traj] >= 0
+        if not viewed.any():
+            raise DataError("cross-view evaluation: no trajectory of this split has a second "
+                            f"view ({VIEW_DIR}/)")
+        full &= viewed
     ids = np.flatnonzero(full)
     if len(ids) < max_obs:
-        ids = np.arange(len(sampler))
+        ids = np.flatnonzero(sampler.traj_view[sampler.sample_traj] >= 0) if cross_view else \
+            np.arange(len(sampler))
     if len(ids) > max_obs:
         ids = np.sort(rng.choice(ids, max_obs, replace=False))
     traj, t = sampler.sample_traj[ids], sampler.sample_time[ids]
@@ -746,7 +789,8 @@ def build_eval_set(sampler: Sampler, max_obs: int = 200, negatives: int = 2,
         offs = np.arange(max_goal[m] + 1)
         neg = sampler.negatives(np.full(negatives, traj[m]), rng) if negatives else \
             np.zeros(0, np.int64)
-        frames.append(sampler.traj_start[traj[m]] + t[m] + offs * ws[m])
+        base = sampler.traj_view[traj[m]] if cross_view else sampler.traj_start[traj[m]]
+        frames.append(base + t[m] + offs * ws[m])
         frames.append(neg)
         dists.append(np.concatenate([offs, np.full(len(neg), sampler.max_dist)]))
         negs.append(np.concatenate([np.zeros(len(offs), bool), np.ones(len(neg), bool)]))

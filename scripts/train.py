@@ -110,6 +110,9 @@ def build_parser() -> argparse.ArgumentParser:
                    default="proportional",
                    help="how often each dataset is sampled: in proportion to its observations "
                         "(the authors' concatenation), to their square root, or equally")
+    g.add_argument("--cross-view-prob", type=float, default=0.5,
+                   help="share of positive samples whose observation and goal come from two "
+                        "camera mounts, where the data has a second view (view/; default 0.5)")
     g.add_argument("--negative-prob", type=float, default=0.05,
                    help="probability that a sample's goal is a negative (another trajectory)")
     g = p.add_argument_group("model")
@@ -210,6 +213,8 @@ def check_args(args) -> None:
         raise InputError("--alpha must be in [0, 1]")
     if not (0.0 <= args.negative_prob < 1.0):
         raise InputError("--negative-prob must be in [0, 1)")
+    if not (0.0 <= args.cross_view_prob <= 1.0):
+        raise InputError("--cross-view-prob must be in [0, 1]")
     if not (args.lr > 0 and 0.0 <= args.lr_final_frac <= 1.0):
         raise InputError("--lr must be > 0 and --lr-final-frac in [0, 1]")
     if args.width <= 0 or args.turn_weight <= 0:
@@ -498,7 +503,8 @@ def run(args, command: str) -> int:
                                         threads=args.threads)
     normalised = not args.unnormalised
     sampler = gnm_dataset.Sampler(train_data, args.context_size, args.len_traj_pred, normalised,
-                                  args.negative_prob, turn_threshold_deg=args.turn_deg)
+                                  args.negative_prob, turn_threshold_deg=args.turn_deg,
+                                  cross_view_prob=args.cross_view_prob)
     evals = []
     if not args.no_eval:
         need_eval = max(gnm_dataset.min_trajectory_length(
@@ -510,6 +516,9 @@ def run(args, command: str) -> int:
         ts = gnm_dataset.Sampler(test_data, args.context_size, args.len_traj_pred, normalised,
                                  min_history=gnm_dataset.EVAL_MIN_HISTORY)
         evals.append(("test", test_data, ts, gnm_dataset.build_eval_set(ts, args.eval_obs)))
+        if (ts.traj_view >= 0).any():     # distances across two camera mounts, scored apart
+            evals.append(("test_cross_view", test_data, ts,
+                          gnm_dataset.build_eval_set(ts, args.eval_obs, cross_view=True)))
     if args.eval_train_obs > 0:
         tr = gnm_dataset.Sampler(train_data, args.context_size, args.len_traj_pred, normalised,
                                  min_history=gnm_dataset.EVAL_MIN_HISTORY)

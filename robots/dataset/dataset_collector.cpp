@@ -27,6 +27,8 @@ namespace gnm {
 namespace {
 
 constexpr const char* kSidecar = "gnm_traj.yaml";  // per trajectory: frames and path length
+constexpr const char* kViewFolder = "view";
+constexpr double kMinMountHeight = 0.05;  // m: a drawn mount never goes below this
 constexpr int kLegsPerExploration = 3;
 constexpr int kEndpointTries = 40;
 constexpr double kDropBeforeCollision_s = 1.5;
@@ -65,7 +67,23 @@ struct TrajectoryResult {
   int frames = 0;
   double length = 0;  // metres between consecutive samples, summed
   std::string ended = "no route";  // why the drive ended
+  CameraConfig camera, view_camera;  // the mounts the frames (and view/) were rendered from
 };
+
+bool jittersMount(const CollectOptions& o) {
+  return o.mount_height_jitter > 0 || o.mount_pitch_jitter_deg > 0 || o.mount_yaw_jitter_deg > 0;
+}
+
+// A mount drawn around the configured one; a third of the draws keep it as it is.
+CameraConfig drawMount(const CameraConfig& nominal, const CollectOptions& o, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0), sym(-1.0, 1.0);
+  CameraConfig c = nominal;
+  if (!jittersMount(o) || unit(rng) < 1.0 / 3.0) return c;
+  c.mount_height = std::max(kMinMountHeight, c.mount_height + o.mount_height_jitter * sym(rng));
+  c.pitch_deg += o.mount_pitch_jitter_deg * sym(rng);
+  c.yaw_deg += o.mount_yaw_jitter_deg * sym(rng);
+  return c;
+}
 
 // A random free point at least `radius` from obstacles, or nullopt.
 std::optional<Eigen::Vector2d> randomFreePoint(const sim::OccupancyMap& map, double radius,
@@ -139,7 +157,12 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
                        const fs::path& dir) {
   std::mt19937_64 rng(job.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const RobotConfig& robot = *job.robot;
+  // Mounts come from their own stream, so that turning the jitter on leaves the routes as they
+  // were for the same seed.
+  std::mt19937_64 mount_rng(mix(job.seed, 0x6d6f756e74ULL));
+  RobotConfig robot = *job.robot;
+  robot.camera = drawMount(job.robot->camera, o, mount_rng);
+  const CameraConfig view_camera = drawMount(job.robot->camera, o, mount_rng);
   const bool explore = unit(rng) < o.exploration_fraction;
   auto route = planRoute(planner, *world, robot, o, rng, explore, kWideMargin);
   if (!route) route = planRoute(planner, *world, robot, o, rng, explore, kNarrowMargin);
@@ -163,6 +186,12 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   sim_options.realtime = false;
   sim_options.render.threads = 2;
   sim::SimRobot sim(robot, sim_options);
+  std::unique_ptr<sim::Renderer> view;
+  cv::Mat view_image;
+  if (o.second_view) {
+    view = std::make_unique<sim::Renderer>(*world, view_camera, sim_options.render, robot.name);
+    fs::create_directories(dir / kViewFolder);
+  }
   sim.start();
   PathTeleop teleop(path, robot, [&sim] { return sim.truePose(); });
   const double noise_level = o.steer_noise * unit(rng) * robot.max_w;
@@ -175,6 +204,8 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality};
   TrajectoryResult result;
   result.ended = "time limit";
+  result.camera = robot.camera;
+  result.view_camera = view_camera;
   Pose2 last;
   while (sim.trueTime() <= o.max_seconds) {
     const auto frame = sim.nextFrame(1.0);
@@ -187,8 +218,10 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
     if (collided) {
       // The last moments before a crash teach driving into things: drop them.
       const int drop = std::min<int>(result.frames, int(std::ceil(kDropBeforeCollision_s * robot.frame_rate)));
-      for (int i = result.frames - drop; i < result.frames; ++i)
+      for (int i = result.frames - drop; i < result.frames; ++i) {
         fs::remove(dir / (std::to_string(i) + ".jpg"));
+        fs::remove(dir / kViewFolder / (std::to_string(i) + ".jpg"));
+      }
       result.frames -= drop;
       xy.resize(2 * std::size_t(result.frames));
       yaw.resize(std::size_t(result.frames));
@@ -201,6 +234,12 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
     const Pose2 pose = sim.truePose();
     if (!cv::imwrite((dir / (std::to_string(result.frames) + ".jpg")).string(), frame->image, jpeg))
       throw std::runtime_error("cannot write frames under " + dir.string());
+    if (view) {
+      view->render(pose, view_image);
+      if (!cv::imwrite((dir / kViewFolder / (std::to_string(result.frames) + ".jpg")).string(),
+                       view_image, jpeg))
+        throw std::runtime_error("cannot write frames under " + (dir / kViewFolder).string());
+    }
     xy.push_back(pose.x());
     xy.push_back(pose.y());
     yaw.push_back(pose.yaw());
@@ -254,6 +293,11 @@ void DatasetCollector::validate() {
   if (!(options_.route_length > 0)) throw InputError("--length must be > 0 metres");
   if (options_.test_fraction < 0 || options_.test_fraction >= 1)
     throw InputError("--test-fraction must be in [0, 1)");
+  if (options_.mount_height_jitter < 0 || options_.mount_pitch_jitter_deg < 0 ||
+      options_.mount_yaw_jitter_deg < 0)
+    throw InputError("--mount-jitter: give non-negative amounts (metres, degrees, degrees)");
+  if (options_.mount_pitch_jitter_deg > 45 || options_.mount_yaw_jitter_deg > 45)
+    throw InputError("--mount-jitter: turns of more than 45 degrees are not a mount's error");
   std::set<std::string> names;
   for (const auto& r : options_.robots) {
     sim::Renderer::checkSupported(r.camera, r.file.empty() ? r.name : r.file);
@@ -352,7 +396,18 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
           << "length" << YAML::Value << result.length << YAML::Key << "world" << YAML::Value
           << job.world_name << YAML::Key << "robot" << YAML::Value << job.robot->name << YAML::Key
           << "seed" << YAML::Value << job.seed << YAML::Key << "ended" << YAML::Value
-          << result.ended << YAML::EndMap;
+          << result.ended;
+        if (jittersMount(options_) || options_.second_view) {
+          auto mount = [&e](const char* key, const CameraConfig& c) {
+            e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+              << "mount_height" << YAML::Value << c.mount_height << YAML::Key << "pitch_deg"
+              << YAML::Value << c.pitch_deg << YAML::Key << "yaw_deg" << YAML::Value << c.yaw_deg
+              << YAML::EndMap;
+          };
+          mount("camera", result.camera);
+          if (options_.second_view) mount("view_camera", result.view_camera);
+        }
+        e << YAML::EndMap;
         std::ofstream(tmp / kSidecar) << e.c_str() << "\n";
         fs::remove_all(dir);
         fs::rename(tmp, dir);
@@ -415,7 +470,14 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
   cfg << YAML::EndMap;
   cfg << YAML::Key << "train_worlds" << YAML::Value << YAML::Flow << summary.train_worlds;
   cfg << YAML::Key << "test_worlds" << YAML::Value << YAML::Flow << summary.test_worlds;
-  cfg << YAML::Key << "seed" << YAML::Value << options_.seed << YAML::EndMap;
+  cfg << YAML::Key << "seed" << YAML::Value << options_.seed;
+  if (jittersMount(options_))
+    cfg << YAML::Key << "mount_jitter" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "height" << YAML::Value << options_.mount_height_jitter << YAML::Key << "pitch_deg"
+        << YAML::Value << options_.mount_pitch_jitter_deg << YAML::Key << "yaw_deg" << YAML::Value
+        << options_.mount_yaw_jitter_deg << YAML::EndMap;
+  if (options_.second_view) cfg << YAML::Key << "second_view" << YAML::Value << kViewFolder;
+  cfg << YAML::EndMap;
   std::ofstream(out / "data_config.yaml") << cfg.c_str() << "\n";
   summary.frames = p.frames;
   return summary;

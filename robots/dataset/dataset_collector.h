@@ -18,6 +18,8 @@ namespace gnm {
 //   OUT/splits/<robot>/{train,test}/traj_names.txt   one trajectory folder name a line
 //   OUT/data_config.yaml                              per dataset: metric_waypoint_spacing, ...
 //   OUT/worlds/*.ot                                   the generated worlds (with --generate)
+//   OUT/<robot>/<trajectory>/view/{0.jpg, ...}        with second_view: the same poses seen
+//                                                      from another mount of the camera
 //
 // One dataset per robot (embodiment), as the authors keep one per platform. Whole worlds are
 // held out: every trajectory of a test world is in the test split, none in train. Trajectories
@@ -44,6 +46,16 @@ struct CollectOptions {
   int min_frames = 20;           // shorter trajectories are dropped (context + horizon + margin)
   std::uint64_t seed = 1;
   int jpeg_quality = 90;
+  // The camera's placement on the robot varies: each trajectory draws its camera's mount
+  // (height, pitch and yaw changed by up to these amounts, uniformly; a third of the drives
+  // keep the configured mount), so that a model learns places rather than one mount's view.
+  double mount_height_jitter = 0.0;  // metres
+  double mount_pitch_jitter_deg = 0.0;
+  double mount_yaw_jitter_deg = 0.0;
+  // Also render every frame from a second mount, drawn the same way, into view/: a map recorded
+  // with one placement and a robot driving with another see the same place differently, and
+  // a distance model can only learn that from pairs of views of one pose.
+  bool second_view = false;
 };
 
 struct CollectProgress {

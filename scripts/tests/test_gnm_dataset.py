@@ -230,6 +230,55 @@ def test_cache(tmp: str) -> None:
           "preprocess_frame (crop 4:3, Pillow bicubic, ImageNet)")
 
 
+def test_second_view(tmp: str) -> None:
+    root = os.path.join(tmp, "views")
+    gnm_dataset.write_synthetic_dataset(root, datasets=1, trajectories=3, length=20,
+                                        image_size=(120, 90), seed=6)
+    specs = gnm_dataset.load_data_config(root)
+    plain = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
+    viewed = plain.trajectories[0]
+    view_dir = os.path.join(viewed.folder, gnm_dataset.VIEW_DIR)
+    os.makedirs(view_dir)
+    import cv2
+    for i in range(viewed.length):       # a "second mount": the frame upside down
+        img = cv2.imread(os.path.join(viewed.folder, f"{i}.jpg"))
+        cv2.imwrite(os.path.join(view_dir, f"{i}.jpg"), img[::-1].copy())
+    a = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
+    b = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
+    tr = next(t for t in a.trajectories if t.name == viewed.name)
+    others = [t for t in a.trajectories if t.name != viewed.name]
+    check(tr.view_start == tr.start + tr.length and all(t.view_start == -1 for t in others),
+          "a trajectory with view/ has its second view right after its frames; others none")
+    check(a.num_frames == plain.num_frames + tr.length and np.array_equal(a.frames, b.frames),
+          "the second view is loaded, cached and read back (the old cache is not reused)")
+    check(np.array_equal(a.position[tr.view_start:tr.view_start + tr.length],
+                         a.position[tr.start:tr.start + tr.length]),
+          "a view row has its frame's pose")
+    check(not np.array_equal(a.frames[tr.view_start + 4], a.frames[tr.start + 4]),
+          "view rows hold the view images")
+    smp = gnm_dataset.Sampler(a, cross_view_prob=1.0)
+    rng = np.random.default_rng(0)
+    ids = np.flatnonzero(smp.sample_traj == a.trajectories.index(tr))
+    batch = smp.make_batch(np.repeat(ids, 20), rng)
+    pos = ~batch.negative
+    in_view = batch.frame_index >= tr.view_start
+    goal_side = in_view[pos, -1] & ~in_view[pos, :-1].any(1)
+    obs_side = ~in_view[pos, -1] & in_view[pos, :-1].all(1)
+    check(bool(np.all(goal_side | obs_side)) and goal_side.any() and obs_side.any(),
+          "cross-view samples take either the goal or the whole observation from the view")
+    off = np.where(in_view, batch.frame_index - tr.view_start, batch.frame_index - tr.start)
+    check(bool(np.all(off[pos, -1] - off[pos, -2] == batch.distance[pos])),
+          "a cross-view goal keeps its distance label")
+    ev = gnm_dataset.build_eval_set(gnm_dataset.Sampler(a), 10, 0, cross_view=True)
+    check(bool(np.all(ev.goal_frame >= tr.view_start)) and len(ev.goal_frame) > 0,
+          "the cross-view evaluation takes every goal from the second view")
+    try:
+        gnm_dataset.build_eval_set(gnm_dataset.Sampler(plain), 10, 0, cross_view=True)
+        check(False, "cross-view evaluation without views is refused")
+    except gnm_dataset.DataError as e:
+        check("second view" in str(e), "cross-view evaluation without views is refused")
+
+
 def main() -> int:
     tmp = tempfile.mkdtemp(prefix="gnm_dataset_test.")
     try:
@@ -237,6 +286,7 @@ def main() -> int:
         test_metrics()
         test_bad_data(tmp)
         test_cache(tmp)
+        test_second_view(tmp)
     finally:
         if "--keep" not in sys.argv:
             shutil.rmtree(tmp, ignore_errors=True)

@@ -73,6 +73,50 @@ TEST(DatasetPipeline, CollectTrainExportAndLoadInTheRuntime) {
   EXPECT_EQ(r.exit_code, 0) << r.out;
 }
 
+TEST(DatasetPipeline, CollectsASecondViewFromAnotherCameraMountOfEachPose) {
+  const fs::path dir = tempDir("dataset_views");
+  const fs::path data = dir / "data";
+  auto r = runGnm({"dataset", "collect", "--generate", "1", "--world-size", "10", "--robots",
+                   "vizbot", "--out", data.string(), "--trajectories", "3", "--length", "5",
+                   "--test-fraction", "0", "--seed", "4", "--mount-jitter", "0.1,10,8",
+                   "--second-view"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::string check =
+      "import os, sys, yaml, cv2, numpy as np\n"
+      "root = sys.argv[1]\n"
+      "cfg = yaml.safe_load(open(root + '/data_config.yaml'))\n"
+      "assert cfg['mount_jitter'] == {'height': 0.1, 'pitch_deg': 10, 'yaw_deg': 8}, cfg\n"
+      "differ = 0\n"
+      "for t in open(root + '/splits/vizbot/train/traj_names.txt').read().split():\n"
+      "    d = root + '/vizbot/' + t\n"
+      "    side = yaml.safe_load(open(d + '/gnm_traj.yaml'))\n"
+      "    n = side['frames']\n"
+      "    views = sorted(os.listdir(d + '/view'))\n"
+      "    assert views == sorted(f'{i}.jpg' for i in range(n)), (t, len(views), n)\n"
+      "    a, b = side['camera'], side['view_camera']\n"
+      "    for m in (a, b):\n"
+      "        assert abs(m['yaw_deg']) <= 8 and abs(m['pitch_deg']) <= 10, m\n"
+      "    img = cv2.imread(d + '/0.jpg').astype(int)\n"
+      "    view = cv2.imread(d + '/view/0.jpg').astype(int)\n"
+      "    if a != b:\n"
+      "        assert np.abs(img - view).mean() > 2, t\n"
+      "        differ += 1\n"
+      "assert differ >= 1, 'every drawn pair of mounts was the same'\n"
+      "print('views ok', differ)\n";
+  writeFile(dir / "check.py", check);
+  r = runCommand(shellQuote(GNM_PYTHON) + " " + (dir / "check.py").string() + " " + data.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
+              (dir / "bad").string(), "--mount-jitter", "-0.1,10,8"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--mount-jitter"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "vizbot"));
+  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
+              (dir / "bad2").string(), "--mount-jitter", "0.1,10"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+}
+
 TEST(DatasetPipeline, CollectRefusesBadWorldsAndRobotsBeforeDriving) {
   const fs::path dir = tempDir("dataset_bad");
   writeFile(dir / "broken.ot", "not an octree");
