@@ -324,11 +324,14 @@ std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) cons
   const Pose2 here = poseAt(a);
   const Eigen::Vector2d left(-std::sin(here.yaw()), std::cos(here.yaw()));
   const double offset = left.dot(pose_->translation() - here.translation());
+  const double lateral_return = robot_.drive == DriveType::kHolonomic
+                                    ? std::min(options_.lateral_return, options_.holonomic_lateral_return)
+                                    : options_.lateral_return;
   for (std::size_t m = 1; m <= count; ++m) {
     const double arc = std::min(a + m * step, arc_.back());
     Pose2 on_path = poseAt(arc);
-    if (options_.lateral_return > 0) {
-      const double keep = std::max(0.0, 1.0 - (arc - a) / options_.lateral_return);
+    if (lateral_return > 0) {
+      const double keep = std::max(0.0, 1.0 - (arc - a) / lateral_return);
       const Eigen::Vector2d side(-std::sin(on_path.yaw()), std::cos(on_path.yaw()));
       const Eigen::Vector2d t = on_path.translation() + keep * offset * side;
       on_path = Pose2(t.x(), t.y(), on_path.yaw());

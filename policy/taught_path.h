@@ -52,6 +52,9 @@ struct TaughtPathOptions {
   // The waypoints lead back to the line over this many metres along it (0: at once, to the
   // path's own points).
   double lateral_return = 1.0;  // m
+  // A holonomic base steps sideways without turning, so nothing weaves: it returns over this
+  // many metres instead.
+  double holonomic_lateral_return = 0.5;  // m
   // The taught speed is replayed, but never slower than this share of max_v.
   double min_speed_fraction = 0.3;
 };

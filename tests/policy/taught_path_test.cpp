@@ -133,6 +133,24 @@ TEST(TaughtPath, ASidewaysFixMovesThePoseAcrossThePathByItsCertainty) {
   EXPECT_GT(driven - tracker.pose()->y(), after_sharp - before);
 }
 
+TEST(TaughtPath, AHolonomicBaseReturnsToTheLineOverHalfTheDistance) {
+  const TopoMap map = straightMap(11);
+  RobotConfig holonomic = robot();
+  holonomic.drive = DriveType::kHolonomic;
+  for (const RobotConfig& r : {robot(), holonomic}) {
+    TaughtPathTracker tracker(map, r);
+    tracker.setPath(idsOf(map));
+    tracker.predict(1, Pose2());
+    tracker.correctLateral(1, Pose2(0.0, 0.2, 0.0), 0.01);
+    const double offset = tracker.pose()->y();
+    const auto step = tracker.propose(5);
+    ASSERT_TRUE(step.has_value());
+    // The fifth waypoint is 0.25 m on: a quarter of the way back over 1 m, half over 0.5 m.
+    const double back = r.drive == DriveType::kHolonomic ? 0.5 : 0.25;
+    EXPECT_NEAR(step->waypoints[4].y, -back * offset / 0.1, 1e-9) << toString(r.drive);
+  }
+}
+
 TEST(TaughtPath, AFixAlongThePathIsAKalmanStepThatIgnoresWildOnes) {
   const TopoMap map = straightMap(11);
   TaughtPathTracker tracker(map, robot());
