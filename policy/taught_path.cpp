@@ -324,9 +324,10 @@ std::optional<TaughtPathStep> TaughtPathTracker::propose(std::size_t count) cons
   const Pose2 here = poseAt(a);
   const Eigen::Vector2d left(-std::sin(here.yaw()), std::cos(here.yaw()));
   const double offset = left.dot(pose_->translation() - here.translation());
-  const double lateral_return = robot_.drive == DriveType::kHolonomic
-                                    ? std::min(options_.lateral_return, options_.holonomic_lateral_return)
-                                    : options_.lateral_return;
+  const double lateral_return =
+      robot_.drive == DriveType::kHolonomic
+          ? std::min(options_.lateral_return, options_.holonomic_lateral_return)
+          : options_.lateral_return;
   for (std::size_t m = 1; m <= count; ++m) {
     const double arc = std::min(a + m * step, arc_.back());
     Pose2 on_path = poseAt(arc);

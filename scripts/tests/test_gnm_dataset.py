@@ -211,11 +211,16 @@ def test_bad_data(tmp: str) -> None:
                  "data_config without metric_waypoint_spacing")
 
 
-def test_cache(tmp: str) -> None:
-    root = os.path.join(tmp, "cache")
+def synthetic_specs(tmp: str, name: str, seed: int):
+    """A small synthetic dataset (one robot, three trajectories) under tmp/name, and its specs."""
+    root = os.path.join(tmp, name)
     gnm_dataset.write_synthetic_dataset(root, datasets=1, trajectories=3, length=20,
-                                        image_size=(120, 90), seed=5)
-    specs = gnm_dataset.load_data_config(root)
+                                        image_size=(120, 90), seed=seed)
+    return root, gnm_dataset.load_data_config(root)
+
+
+def test_cache(tmp: str) -> None:
+    root, specs = synthetic_specs(tmp, "cache", 5)
     a = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
     files = os.listdir(os.path.join(root, ".gnm_cache"))
     b = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
@@ -231,10 +236,7 @@ def test_cache(tmp: str) -> None:
 
 
 def test_second_view(tmp: str) -> None:
-    root = os.path.join(tmp, "views")
-    gnm_dataset.write_synthetic_dataset(root, datasets=1, trajectories=3, length=20,
-                                        image_size=(120, 90), seed=6)
-    specs = gnm_dataset.load_data_config(root)
+    _, specs = synthetic_specs(tmp, "views", 6)
     plain = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
     viewed = plain.trajectories[0]
     view_dir = os.path.join(viewed.folder, gnm_dataset.VIEW_DIR)

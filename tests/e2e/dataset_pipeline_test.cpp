@@ -20,6 +20,13 @@ int countLines(const fs::path& p) {
   return n;
 }
 
+// Runs a Python check script (written to dir/check.py) on the dataset folder.
+RunResult checkDataset(const fs::path& dir, const std::string& script, const fs::path& data) {
+  writeFile(dir / "check.py", script);
+  return runCommand(shellQuote(GNM_PYTHON) + " " + (dir / "check.py").string() + " " +
+                    data.string());
+}
+
 TEST(DatasetPipeline, CollectTrainExportAndLoadInTheRuntime) {
   const fs::path dir = tempDir("dataset_pipeline");
   const fs::path data = dir / "data";
@@ -54,8 +61,7 @@ TEST(DatasetPipeline, CollectTrainExportAndLoadInTheRuntime) {
       "        p = pickle.load(open(sys.argv[1] + '/' + name + '/' + t + '/traj_data.pkl', 'rb'))\n"
       "        assert p['position'].shape[1] == 2 and p['yaw'].shape == (p['position'].shape[0],)\n"
       "print('dataset ok')\n";
-  writeFile(dir / "check.py", check);
-  r = runCommand(shellQuote(GNM_PYTHON) + " " + (dir / "check.py").string() + " " + data.string());
+  r = checkDataset(dir, check, data);
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
   // Running collect again resumes: nothing is driven twice.
@@ -103,8 +109,7 @@ TEST(DatasetPipeline, CollectsASecondViewFromAnotherCameraMountOfEachPose) {
       "        differ += 1\n"
       "assert differ >= 1, 'every drawn pair of mounts was the same'\n"
       "print('views ok', differ)\n";
-  writeFile(dir / "check.py", check);
-  r = runCommand(shellQuote(GNM_PYTHON) + " " + (dir / "check.py").string() + " " + data.string());
+  r = checkDataset(dir, check, data);
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
   r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
