@@ -25,6 +25,7 @@
 #include "mapping/map_renderer.h"
 #include "mapping/map_store.h"
 #include "mapping/node_embeddings.h"
+#include "mapping/path_explanation.h"
 #include "mapping/planner.h"
 #include "mapping/pruner.h"
 #include "mapping/recorder.h"
@@ -32,6 +33,7 @@
 #include "policy/gnm_model.h"
 #include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
+#include "robots/sim/ground_truth.h"
 #include "robots/sim/sim_options.h"
 #include "robots/sim/world.h"
 #include "robots/teleop/make_teleop.h"
@@ -135,7 +137,6 @@ int recordMap(CommandContext& ctx, const RecordArgs& o) {
   if (!ropt.dt && !ropt.max_gap) ropt.dt = 1.0;
   std::unique_ptr<GnmModel> gnm;
   if (!o.model.empty()) gnm = loadModel(o.model);
-
   sim::SimOptions so;
   const bool simulated = !o.world.empty();
   const bool human = o.teleop == "keyboard" || o.teleop.rfind("joystick", 0) == 0;
@@ -143,17 +144,16 @@ int recordMap(CommandContext& ctx, const RecordArgs& o) {
     so.world = sim::World::loadShared(o.world);
     so.seed = o.seed;
     if (human || o.realtime) so.realtime = true;
-    if (!o.start.empty()) {
-      so.start = parsePose(o.start, "--start");
-    } else if (o.teleop.rfind("path:", 0) == 0) {
-      so.start = TeleopPath::load(o.teleop.substr(5)).start;
-    }
+    if (!o.start.empty() || o.teleop.rfind("path:", 0) == 0)
+      so.start = !o.start.empty() ? parsePose(o.start, "--start")
+                                  : TeleopPath::load(o.teleop.substr(5)).start;
   } else if (!o.start.empty()) {
     throw InputError("--start needs --sim (a real robot starts where it stands)");
   }
   auto robot_ptr = makeRobot(robot, simulated ? &so : nullptr);
   Robot& r = *robot_ptr;
-
+  // Where the simulator placed the robot, kept with the traversal for simulated missions.
+  if (const GroundTruth* gt = groundTruthOf(r)) ropt.world_start = gt->truePose();
   std::optional<MapStore> store;
   if (o.append) {
     if (!MapStore::exists(o.out))
@@ -594,7 +594,7 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           const NodeId a = m.resolve(*from), b = m.resolve(*to);
           const auto path = Planner(m).plan(a, b);
           if (!path) {
-            ctx.out << "no path from " << a << " to " << b << " in " << *dir << "\n";
+            ctx.out << *dir << ": " << explainNoPath(m, a, b) << "\n";
             return 1;
           }
           nodes = path->nodes;

@@ -4,6 +4,7 @@
 #include "cli/command_context.h"
 #include "core/json_writer.h"
 #include "mapping/map_store.h"
+#include "mapping/path_explanation.h"
 #include "mapping/planner.h"
 
 namespace gnm::cli {
@@ -59,8 +60,7 @@ void registerPlanCommands(CLI::App& app, CommandContext& ctx) {
         return path ? 0 : 1;
       }
       if (!path) {
-        ctx.out << "no path from " << a << " to " << b << " in " << *dir
-                << " (edges are directed; `gnm map link` adds edges between traversals)\n";
+        ctx.out << *dir << ": " << explainNoPath(map, a, b) << "\n";
         return 1;
       }
       ctx.out << "path " << a << " -> " << b << ": " << path->nodes.size() << " nodes, "

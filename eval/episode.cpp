@@ -71,6 +71,7 @@ TeachRun recordTeach(std::shared_ptr<const sim::World> world, const RobotConfig&
                             : MapStore::create(map_dir, robot.name);
     RecorderOptions ropt;
     ropt.dt = 1.0;
+    ropt.world_start = gt.truePose();
     Recorder recorder(store, robot.name, robot.frame_rate, ropt);
     PathTeleop teleop(path, robot, [&gt] { return gt.truePose(); });
     r.start();

@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "mapping/linker.h"
 #include "mapping/node_embeddings.h"
+#include "mapping/path_explanation.h"
 #include "mapping/planner.h"
 #include "mapping/pruner.h"
 
@@ -343,7 +344,7 @@ void MapEditor::cmdPlan(const std::vector<std::string>& args) {
   const NodeId a = map_.resolve(args[0]), b = map_.resolve(args[1]);
   const auto path = Planner(map_).plan(a, b);
   if (!path) {
-    out_ << "no path from " << a << " to " << b << "\n";
+    out_ << explainNoPath(map_, a, b) << "\n";
     return;
   }
   out_ << "path " << a << " -> " << b << ": " << path->nodes.size() << " nodes, cost " << std::fixed

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "mapping/world_start.h"
 
 namespace gnm {
 namespace {
@@ -85,7 +86,10 @@ void Recorder::finish() {
 }
 
 void Recorder::writeNode(const Frame& frame, std::optional<double> model_distance) {
-  if (status_.traversal < 0) status_.traversal = store_.beginTraversal(robot_name_, "record");
+  if (status_.traversal < 0) {
+    status_.traversal = store_.beginTraversal(robot_name_, "record");
+    if (options_.world_start) saveWorldStart(store_, status_.traversal, *options_.world_start);
+  }
   std::optional<MapEdge> edge;
   if (status_.last_node) {
     MapEdge e;

@@ -8,6 +8,7 @@
 
 #include "core/context_buffer.h"
 #include "core/frame.h"
+#include "core/pose.h"
 #include "mapping/distance_model.h"
 #include "mapping/map_store.h"
 
@@ -19,6 +20,10 @@ struct RecorderOptions {
   // With a model: a node as soon as the predicted distance from the last node to the current
   // frame exceeds max_gap steps.
   std::optional<double> max_gap;
+  // Where the robot starts in a simulated world (the harness knows it; a robot does not):
+  // stored with the traversal (mapping/world_start.h), so a simulated mission can start where
+  // this traversal did. Unset on hardware.
+  std::optional<Pose2> world_start;
 };
 
 struct RecordStatus {

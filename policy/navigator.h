@@ -146,6 +146,7 @@ class Navigator {
   // Localises the image in the map and makes the node it is nearest from the goal.
   GoalMatch setGoalImage(const cv::Mat& image);
   NodeId goal() const { return goal_; }
+  const TopoMap& map() const { return map_; }
   bool hasGoalImage() const { return !goal_image_.empty(); }
   const std::vector<NodeId>& path() const { return path_; }
 

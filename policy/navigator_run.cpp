@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "mapping/path_explanation.h"
+#include "mapping/planner.h"
 #include "robots/controllers/command_limits.h"
 
 namespace gnm {
@@ -198,7 +200,7 @@ class Loop {
           rec.mode = "stopped";
           finished = true;
           outcome = step.no_path ? RunOutcome::kNoPath : RunOutcome::kLost;
-          reason = step.no_path ? "no path from the robot's node to the goal, even after recovery"
+          reason = step.no_path ? noPathReason(rec.node)
                                 : "lost (no map node matched), even after recovery";
         }
         if (!finished && mode == SafetyMonitor::Mode::kDriving && (step.lost || step.no_path)) {
@@ -218,6 +220,16 @@ class Loop {
       if (o_.on_step) o_.on_step(rec, step);
       if (finished) return end(outcome, reason);
     }
+  }
+
+  // Why the navigator found no path, in words that say how to fix the map when it lacks the
+  // direction (mapping/path_explanation.h).
+  std::string noPathReason(std::optional<long long> node) const {
+    const TopoMap& map = nav_.map();
+    if (node && map.hasNode(*node) && map.hasNode(nav_.goal()) &&
+        !Planner(map).plan(*node, nav_.goal()))
+      return explainNoPath(map, *node, nav_.goal()) + " (even after recovery)";
+    return "no path from the robot's node to the goal, even after recovery";
   }
 
   Robot& robot_;

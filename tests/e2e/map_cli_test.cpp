@@ -44,7 +44,11 @@ TEST(MapCli, ImportInfoPlanEditCheckShowExport) {
 
   r = runGnm({"plan", map, "--from", "5", "--to", "0"});
   EXPECT_EQ(r.exit_code, 1) << r.out;
-  EXPECT_TRUE(has(r.out, "no path from 5 to 0")) << r.out;
+  EXPECT_TRUE(has(r.out,
+                  "no path from node 5 back to node 0: the map has only traversal 0 "
+                  "(outbound, node 0 to node 7)"))
+      << r.out;
+  EXPECT_TRUE(has(r.out, "record the return with `gnm map record --append`")) << r.out;
 
   r = runGnm({"map", "edit", map, "-c", "name 7 dock; tag 0 start; add edge dock 0 2.5; save"});
   ASSERT_EQ(r.exit_code, 0) << r.out;

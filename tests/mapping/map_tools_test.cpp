@@ -276,7 +276,10 @@ TEST_F(EditorTest, PlansAndListsAndShows) {
   EXPECT_NE(out_.str().find("name kitchen"), std::string::npos);
   EXPECT_EQ(shown.cols, 16);
   ed.execute("plan 6 0");
-  EXPECT_NE(out_.str().find("no path from 6 to 0"), std::string::npos);
+  EXPECT_NE(out_.str().find("no path from node 6 back to node 0: the map has only traversal"),
+            std::string::npos)
+      << out_.str();
+  EXPECT_NE(out_.str().find("record the return with `gnm map record --append`"), std::string::npos);
   const auto png = dir_.parent_path() / "node.png";
   ed.execute("show 2 --png " + png.string());
   EXPECT_FALSE(cv::imread(png.string()).empty());
