@@ -12,8 +12,10 @@
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
+#include "eval/policy_probe.h"
 #include "policy/gnm_model.h"
 #include "robots/robot_catalog.h"
+#include "robots/sim/world.h"
 
 namespace gnm::cli {
 namespace {
@@ -147,6 +149,104 @@ void addModelArg(CLI::App* cmd, ModelOptions& o) {
   cmd->add_option("model", o.model, "Model bundle: NAME.yaml (with NAME.onnx beside it)")->required();
   cmd->add_option("--threads", o.threads, "OpenCV worker threads")->capture_default_str();
 }
+
+// Offset sizes from a comma list ("0,10,20"); each at most `max`, and > 0 unless zero is allowed.
+// Every size but 0 is probed both ways (left and right).
+void addOffsets(const std::string& text, const std::string& flag, PerturbationKind kind,
+                bool allow_zero, double max, std::vector<Perturbation>& out) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v) || v < 0 || v > max ||
+        (v == 0 && !allow_zero)) {
+      std::ostringstream msg;
+      msg << flag << ": '" << item << "' is not an offset size in "
+          << (allow_zero ? "[0, " : "(0, ") << max
+          << "] (sizes, comma-separated; each is probed left and right)";
+      throw InputError(msg.str());
+    }
+    out.push_back({kind, v});
+    if (v > 0) out.push_back({kind, -v});
+  }
+}
+
+// gnm model probe: does the policy turn toward the goal from states off the route?
+void addProbe(CLI::App* model, CommandContext& ctx) {
+  struct Opts {
+    ModelOptions m;
+    std::string world, robot, headings = "0,10,20,45,90", laterals = "0.3,0.6", stopped = "0,45";
+    int places = 20, goal_steps = 6, waypoint = -1;
+    double route_length = 8;
+    std::uint64_t seed = 1;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* c = model->add_subcommand(
+      "probe",
+      "Perturb a simulated robot off a route (heading, lateral, stopped) and score whether the "
+      "model's waypoints turn toward a goal ahead, against continuing the context's motion");
+  addModelArg(c, o->m);
+  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  c->add_option("--robot", o->robot, "Robot name or YAML file (its camera, size and speed)")
+      ->required();
+  c->add_option("--headings", o->headings, "Heading offsets in degrees, each left and right")
+      ->capture_default_str();
+  c->add_option("--laterals", o->laterals, "Sideways offsets in metres, each left and right")
+      ->capture_default_str();
+  c->add_option("--stopped", o->stopped, "Heading offsets (deg) of a robot standing still")
+      ->capture_default_str();
+  c->add_option("--states", o->places, "Places on routes to perturb")->capture_default_str();
+  c->add_option("--goal-steps", o->goal_steps, "The goal is this many steps ahead on the route")
+      ->capture_default_str();
+  c->add_option("--route-length", o->route_length, "Metres per planned route")
+      ->capture_default_str();
+  c->add_option("--waypoint", o->waypoint,
+                "Predicted waypoint whose direction is scored (0-based; default the robot's "
+                "controller.waypoint_index)");
+  c->add_option("--seed", o->seed, "Seed for the routes and places")->capture_default_str();
+  c->add_flag("--json", o->json, "Print JSON");
+  c->callback([&ctx, o] {
+    ctx.run = [&ctx, o] {
+      eval::PolicyProbeOptions po;
+      addOffsets(o->headings, "--headings", PerturbationKind::kHeading, true, kMaxHeadingOffsetDeg,
+                 po.states.perturbations);
+      addOffsets(o->laterals, "--laterals", PerturbationKind::kLateral, false, kMaxLateralOffset,
+                 po.states.perturbations);
+      addOffsets(o->stopped, "--stopped", PerturbationKind::kStopped, true, kMaxHeadingOffsetDeg,
+                 po.states.perturbations);
+      if (po.states.perturbations.empty())
+        throw InputError("give at least one of --headings, --laterals, --stopped");
+      if (o->places < 1) throw InputError("--states: give at least 1 place");
+      if (o->waypoint < -1) throw InputError("--waypoint: expected an index >= 0");
+      const RobotConfig robot = RobotCatalog().load(o->robot);
+      const sim::World world = sim::World::load(o->world);
+      auto m = GnmModel::load(o->m.model, {o->m.threads, 1});
+      po.states.bases = o->places;
+      po.states.goal_steps = o->goal_steps;
+      po.states.route_length = o->route_length;
+      po.states.seed = o->seed;
+      po.states.render_threads = o->m.threads;
+      po.waypoint_index = o->waypoint >= 0 ? o->waypoint : robot.controller.waypoint_index;
+      const eval::PolicyProbeReport report = eval::runPolicyProbe(*m, world, robot, po);
+      if (o->json) {
+        JsonWriter j;
+        eval::writeProbeJson(j, report);
+        ctx.out << j.str() << "\n";
+      } else {
+        eval::printProbeTable(ctx.out, report);
+      }
+      return 0;
+    };
+  });
+}
+
 
 }  // namespace
 
@@ -344,6 +444,8 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
       return 0;
     };
   });
+
+  addProbe(model, ctx);
 }
 
 }  // namespace gnm::cli
