@@ -47,6 +47,7 @@ void pool(ProbeScore& into, const ProbeScore& s) {
   into.right += s.right;
   into.heading_error_sum += s.heading_error_sum;
   into.turn_toward_sum += s.turn_toward_sum;
+  into.abs_turn_sum += s.abs_turn_sum;
 }
 
 std::string bucketName(const ProbeBucket& b) {
@@ -67,6 +68,7 @@ void scoreJson(JsonWriter& j, const std::string& key, const ProbeScore& s) {
   number("right_share", s.rightShare());
   number("heading_error_deg", s.meanHeadingError());
   number("turn_toward_goal_deg", s.meanTurnToward());
+  number("abs_turn_deg", s.meanAbsTurn());
   j.endObject();
 }
 
@@ -86,11 +88,13 @@ double ProbeScore::rightShare() const {
 }
 double ProbeScore::meanHeadingError() const { return mean(heading_error_sum, n); }
 double ProbeScore::meanTurnToward() const { return mean(turn_toward_sum, scored); }
+double ProbeScore::meanAbsTurn() const { return mean(abs_turn_sum, n); }
 double ProbeBucket::meanBearing() const { return mean(bearing_sum, model.n); }
 
 void ProbeScore::add(double predicted_rad, double bearing_rad) {
   ++n;
   heading_error_sum += std::abs(degrees(wrapAngle(predicted_rad - bearing_rad)));
+  abs_turn_sum += std::abs(degrees(predicted_rad));
   if (std::abs(degrees(bearing_rad)) < kMinBearingDeg) return;
   ++scored;
   const double toward = degrees(predicted_rad) * (bearing_rad > 0 ? 1.0 : -1.0);
@@ -183,22 +187,34 @@ void printProbeTable(std::ostream& out, const PolicyProbeReport& r) {
       << r.skipped << " skipped: context in an obstacle); context step " << std::setprecision(3)
       << r.step << " m, goal " << r.goal_steps
       << " steps ahead on the route; direction of waypoint " << r.waypoint_index << "\n"
-      << "right: share turning toward the goal (goals >= " << kMinBearingDeg
-      << " deg off); err: mean |direction - goal bearing|; turn: mean turn toward the goal "
-         "(deg)\n\n";
-  out << std::left << std::setw(18) << "offset" << std::right << std::setw(5) << "n" << std::setw(9)
-      << "bearing"
-      << "  | model" << std::setw(8) << "right" << std::setw(8) << "err" << std::setw(8) << "turn"
-      << "  | context" << std::setw(6) << "right" << std::setw(8) << "err" << std::setw(8)
-      << "turn\n";
-  auto row = [&out](const std::string& name, const ProbeScore& m, const ProbeScore& c,
-                    double bearing) {
-    out << std::left << std::setw(18) << name << std::right << std::setw(5) << m.n << std::setw(9)
-        << figure(bearing, 1) << "  |      " << std::setw(8) << figure(m.rightShare(), 2)
-        << std::setw(8) << figure(m.meanHeadingError(), 1) << std::setw(8)
-        << figure(m.meanTurnToward(), 1) << "  |        " << std::setw(6)
-        << figure(c.rightShare(), 2) << std::setw(8) << figure(c.meanHeadingError(), 1)
-        << std::setw(8) << figure(c.meanTurnToward(), 1) << "\n";
+      << "turnable: states whose goal is >= " << kMinBearingDeg
+      << " deg off; right: share of those turning toward it; err: mean |direction - goal "
+         "bearing|; toward: mean turn toward the goal; |turn|: mean turn either way (deg)\n\n";
+  auto cell = [&out](const std::string& text, int width) { out << std::setw(width) << text; };
+  out << std::left << std::setw(16) << "offset" << std::right;
+  for (const char* h : {"n", "turnable", "bearing"}) cell(h, h[0] == 'n' ? 5 : 9);
+  for (const char* who : {" | model", " | context"}) {
+    out << who;
+    for (const char* h : {"right", "err", "toward", "|turn|"}) cell(h, 7);
+  }
+  out << "\n";
+  // Right-aligned under " | model" and " | context".
+  auto scores = [&](const ProbeScore& s, int label) {
+    out << " |" << std::string(label, ' ');
+    cell(figure(s.rightShare(), 2), 7);
+    cell(figure(s.meanHeadingError(), 1), 7);
+    cell(figure(s.meanTurnToward(), 1), 7);
+    cell(figure(s.meanAbsTurn(), 1), 7);
+  };
+  auto row = [&](const std::string& name, const ProbeScore& m, const ProbeScore& c,
+                 double bearing) {
+    out << std::left << std::setw(16) << name << std::right;
+    cell(std::to_string(m.n), 5);
+    cell(std::to_string(m.scored), 9);
+    cell(figure(bearing, 1), 9);
+    scores(m, 6);
+    scores(c, 8);
+    out << "\n";
   };
   for (const auto& b : r.buckets) row(bucketName(b), b.model, b.baseline, b.meanBearing());
   std::ostringstream pooled;

@@ -34,9 +34,11 @@ struct ProbeScore {
   int right = 0;   // of those, predictions that turned toward the goal
   double heading_error_sum = 0;  // degrees, |predicted direction - true bearing|, over n
   double turn_toward_sum = 0;    // degrees, predicted direction signed toward the goal, over scored
+  double abs_turn_sum = 0;       // degrees, |predicted direction| (either way), over n
   double rightShare() const;     // NaN when none scored
   double meanHeadingError() const;
   double meanTurnToward() const;
+  double meanAbsTurn() const;
   void add(double predicted_rad, double bearing_rad);
 };
 
