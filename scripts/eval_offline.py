@@ -2,7 +2,7 @@
 """Offline scores of a GNM (checkpoint or exported bundle) on a held-out split, as JSON.
 
     eval_offline.py MODEL --data DATA [--data DATA2 ...] [--datasets a,b] [--split test]
-                    [--max-obs 500] [--negatives 2] [--out scores.json]
+                    [--max-obs 500] [--negatives 2] [--goal-relight 1] [--out scores.json]
 
 MODEL is a checkpoint (this project's, or an official gnm_*.pth; read by gnm_checkpoint.py and
 run in PyTorch) or a bundle NAME.yaml (run through OpenCV DNN exactly as the C++ runtime runs
@@ -25,6 +25,12 @@ on the same pairs. Scores (overall and per dataset):
              mean_waypoint_error (L2, normalised units: one unit = one sample's mean travel;
              metres for an --unnormalised model); heading_error_deg of the last waypoint;
              the same on turning observations (|final dyaw| > 15 deg) as *_turns.
+  goal relit with --goal-relight STOPS [--goal-noise SIGMA]: the same pairs again with every
+             goal image one exposure of exactly +STOPS or -STOPS (the sign drawn per pair)
+             plus Gaussian noise of SIGMA levels (default 3, at the network's input size),
+             the context unchanged: light that differs between the map and now
+             (gnm_training/photometric.py). Reported as goal_relit.scores (and its pixel
+             baseline) beside the unchanged-light scores, and goal_relit.pairwise_acc_drop.
   baselines  straight: every waypoint k straight ahead at k times the dataset's mean step
              length (measured on the evaluated observations): endpoint error and cosine;
              pixel: distance = mean absolute pixel difference between the current frame and
@@ -39,7 +45,7 @@ import math
 import os
 import sys
 import time
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -339,39 +345,71 @@ class BundlePredictor:
 
 
 def run_predictor(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
-                  ev: gnm_dataset.EvalSet, chunk: int = 8):
-    """Predicted distance [G] and waypoints [G, L, 4] for every (observation, goal) pair."""
+                  ev: gnm_dataset.EvalSet, chunk: int = 8, goal_transform=None):
+    """Predicted distance [G] and waypoints [G, L, 4] for every (observation, goal) pair;
+    goal_transform(goals_u8, pair_ids), when given, changes the goal images first."""
     ctx = sampler.context_index(ev.obs_traj, ev.obs_time)
     dist = np.zeros(len(ev.goal_frame), np.float32)
     act = np.zeros((len(ev.goal_frame), predictor.len_traj_pred, 4), np.float32)
     for s in range(0, len(ev.obs_traj), chunk):
         obs_ids = np.arange(s, min(s + chunk, len(ev.obs_traj)))
         sel = np.flatnonzero((ev.goal_obs >= obs_ids[0]) & (ev.goal_obs <= obs_ids[-1]))
-        d, a = predictor.predict(data.frames[ctx[obs_ids]], data.frames[ev.goal_frame[sel]],
-                                 ev.goal_obs[sel] - obs_ids[0])
+        goals = data.frames[ev.goal_frame[sel]]
+        if goal_transform is not None:
+            goals = goal_transform(goals, sel)
+        d, a = predictor.predict(data.frames[ctx[obs_ids]], goals, ev.goal_obs[sel] - obs_ids[0])
         dist[sel], act[sel] = d, a
     return dist, act
 
 
 def pixel_distances(ev: gnm_dataset.EvalSet, data: gnm_dataset.SplitData,
-                    sampler: gnm_dataset.Sampler) -> np.ndarray:
+                    sampler: gnm_dataset.Sampler, goal_transform=None) -> np.ndarray:
     """Baseline distance: mean absolute difference of current frame and goal, per pair."""
     cur = sampler.traj_start[ev.obs_traj] + ev.obs_time
     out = np.zeros(len(ev.goal_frame), np.float32)
     for s in range(0, len(out), 512):
         a = data.frames[cur[ev.goal_obs[s:s + 512]]].astype(np.int16)
-        b = data.frames[ev.goal_frame[s:s + 512]].astype(np.int16)
+        b = data.frames[ev.goal_frame[s:s + 512]]
+        if goal_transform is not None:
+            b = goal_transform(b, np.arange(s, s + len(b)))
+        b = b.astype(np.int16)
         out[s:s + 512] = np.abs(a - b).reshape(len(a), -1).mean(1)
     return out
 
 
+RELIGHT_NOISE = 3.0  # --goal-noise default: levels of 0..255 at the network's input size
+
+
+def goal_relighting(stops: float, noise: float, seed: int):
+    """The goal_transform of the relit figure: photometric.relight_goals with fixed numbers."""
+    from gnm_training import photometric
+    return lambda goals, pair_ids: photometric.relight_goals(goals, pair_ids, stops, noise, seed)
+
+
 def evaluate(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
-             ev: gnm_dataset.EvalSet, pixel_baseline: bool = False) -> Dict[str, Any]:
+             ev: gnm_dataset.EvalSet, pixel_baseline: bool = False,
+             relight: Optional[Tuple[float, float, int]] = None) -> Dict[str, Any]:
+    """Scores with the goals as recorded, and with relight = (stops, noise, seed) the same
+    pairs with the goals relit (goal_relit)."""
     t0 = time.time()
     dist, act = run_predictor(predictor, data, sampler, ev)
     out = {"scores": score(ev, data, dist, act), "eval_seconds": round(time.time() - t0, 2)}
     if pixel_baseline:
         out["pixel_baseline"] = score(ev, data, pixel_distances(ev, data, sampler), None)
+    if relight is not None:
+        stops, noise, seed = relight
+        transform = goal_relighting(stops, noise, seed)
+        dist_r, act_r = run_predictor(predictor, data, sampler, ev, goal_transform=transform)
+        relit: Dict[str, Any] = {"stops": stops, "noise": noise, "seed": seed,
+                                 "scores": score(ev, data, dist_r, act_r)}
+        before, after = (out["scores"]["all"].get("pairwise_acc"),
+                         relit["scores"]["all"].get("pairwise_acc"))
+        if before is not None and after is not None:
+            relit["pairwise_acc_drop"] = before - after
+        if pixel_baseline:
+            relit["pixel_baseline"] = score(
+                ev, data, pixel_distances(ev, data, sampler, transform), None)
+        out["goal_relit"] = relit
     return out
 
 
@@ -436,6 +474,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="goals from the trajectories' second camera mount (view/): distances "
                         "across two placements of the camera, as a map recorded with one and a "
                         "robot driving with another")
+    p.add_argument("--goal-relight", type=float, default=None, metavar="STOPS",
+                   help="also score the pairs with each goal relit by +STOPS or -STOPS of "
+                        "exposure and sensor noise (goal_relit; e.g. 1)")
+    p.add_argument("--goal-noise", type=float, default=RELIGHT_NOISE, metavar="SIGMA",
+                   help="noise of --goal-relight, levels of 0..255 (default %(default)s)")
     p.add_argument("--on-bad-data", choices=gnm_dataset.BAD_DATA_CHOICES, default="stop",
                    help="skip or stop at a bad trajectory (default stop)")
     p.add_argument("--cache-dir", default="auto",
@@ -455,6 +498,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         if args.max_obs < 1 or args.negatives < 0:
             raise gnm_dataset.DataError("--max-obs must be >= 1 and --negatives >= 0")
+        if args.goal_relight is not None and not (0 < args.goal_relight <= 8):
+            raise gnm_dataset.DataError("--goal-relight: expected stops in (0, 8]")
+        if not (0 <= args.goal_noise <= 255):
+            raise gnm_dataset.DataError("--goal-noise: expected levels in [0, 255]")
         predictor, size, preprocess, normalised, kind = load_predictor(args.model, args.threads)
         specs = gnm_dataset.load_specs(args.data, args.datasets)
         k = predictor.context_size
@@ -472,7 +519,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except gnm_dataset.DataError as e:
         print(f"eval_offline: error: {e}", file=sys.stderr)
         return 2
-    result = evaluate(predictor, data, sampler, ev, not args.no_pixel_baseline)
+    relight = None if args.goal_relight is None else (args.goal_relight, args.goal_noise,
+                                                       args.seed)
+    result = evaluate(predictor, data, sampler, ev, not args.no_pixel_baseline, relight)
     report = {
         "model": os.path.abspath(args.model),
         "model_kind": kind,

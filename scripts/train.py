@@ -4,7 +4,8 @@
     train.py --data DATA [--data DATA2 ...] [--datasets a,b] --out-dir RUN
              [--width 0.5 --last-channel 512 --encoding-size 512] [--batch 64] [--lr 5e-4]
              [--lr-decay none|cosine] [--epochs N | --steps N | --time-budget-min M]
-             [--no-context] [--unnormalised] [--augment] [--flip] [--turn-weight W]
+             [--no-context] [--unnormalised] [--augment [--light-augment independent|shared]]
+             [--flip] [--turn-weight W]
              [--resume [RUN_DIR] | --init-from CKPT] [--seed S] [--threads 2]
              [--device auto|cpu|cuda[:N]] [--amp] [--workers N] [--checkpoint-every N]
     gnm_torchrun.py --nproc_per_node N [--nnodes M --rdzv_backend c10d
@@ -79,6 +80,7 @@ import numpy as np
 import gnm_dataset
 import gnm_preprocess
 from gnm_training import distributed
+from gnm_training import photometric
 from gnm_training.omp import set_omp_wait_policy  # noqa: F401  (train.set_omp_wait_policy)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -176,8 +178,18 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--alpha", type=float, default=0.5,
                    help="loss = alpha * 0.01 * dist MSE + (1 - alpha) * action MSE")
     g.add_argument("--augment", action="store_true",
-                   help="colour jitter and small random crops, the same for all frames of a "
-                        "sample")
+                   help="photometric augmentation (see --light-augment) and small random "
+                        "crops (the same for all frames of a sample)")
+    g.add_argument("--light-augment", choices=("independent", "shared"), default="independent",
+                   help="with --augment: independent (default) draws the light of the context "
+                        "and of the goal apart, each over +-LIGHT_STOPS of exposure with "
+                        "white balance, contrast, blur and sensor noise, and a little more per "
+                        "context frame (a map recorded in other light; "
+                        "gnm_training/photometric.py); shared: the original colour jitter, one "
+                        "draw for the whole sample (how gnm_sim v1 and v2 were trained)")
+    g.add_argument("--light-stops", type=float, default=photometric.DEFAULT_STOPS,
+                   help="exposure range of --light-augment independent, stops either way "
+                        "(default %(default)s)")
     g.add_argument("--flip", action="store_true",
                    help="mirror half the samples left-right (y and sin negated); not in the "
                         "paper: doubles turning data for the waypoint head")
@@ -304,6 +316,8 @@ def check_args(args) -> None:
         raise InputError("--lr must be > 0 and --lr-final-frac in [0, 1]")
     if args.width <= 0 or args.turn_weight <= 0:
         raise InputError("--width and --turn-weight must be > 0")
+    if not (0.0 <= args.light_stops <= 4.0):
+        raise InputError("--light-stops must be in [0, 4] stops")
     if args.workers < 0 or args.checkpoint_every < 0:
         raise InputError("--workers and --checkpoint-every must be >= 0")
     if not (args.dist_timeout_s > 0 and args.dist_slow_timeout_min > 0):
@@ -389,7 +403,7 @@ class InputMaker:
     ``prepare`` (in the loader: the training process or a worker) gathers the frames as uint8
     NHWC ([B, H, W, 3F], frames on the channel axis, so that the channels_last tensors the
     network wants are views, not copies) and draws every random number; ``finish`` (in the
-    training process, on its device) normalises, colour-jitters, crops and flips.
+    training process, on its device) relights (or colour-jitters), normalises, crops and flips.
     ``maker(batch, rng, shard)`` does both on the CPU.
     """
 
@@ -397,6 +411,10 @@ class InputMaker:
         self.frames = frames
         self.torch = torch
         self.augment = args.augment
+        # independent: the context's and the goal's light drawn apart (photometric.py);
+        # shared: one colour jitter for the whole sample; None: no photometric augmentation.
+        self.light = args.light_augment if args.augment else None
+        self.light_stops = args.light_stops
         self.flip = args.flip
         self.turn_weight = args.turn_weight
         self.channels_last = not args.no_channels_last
@@ -417,7 +435,12 @@ class InputMaker:
         torch = self.torch
         b = len(batch.frame_index)
         lo, hi = shard if shard is not None else (0, b)
-        jitter = self._draw_jitter(rng, b) if self.augment else None
+        jitter = self._draw_jitter(rng, b) if self.light == "shared" else None
+        light = None
+        if self.light == "independent":
+            context_frames = batch.frame_index.shape[1] - 1
+            light = (photometric.draw(rng, b, context_frames, self.light_stops, per_frame=True),
+                     photometric.draw(rng, b, 1, self.light_stops, per_frame=False))
         crop = self._draw_crop(rng, b) if self.augment else None
         flip = (rng.random(b) < 0.5) if self.flip else None
         rows = slice(lo, hi)
@@ -428,6 +451,11 @@ class InputMaker:
         scale = bias = empty
         if jitter is not None:
             scale, bias = self._jitter_tensors(*(v[rows] for v in jitter))
+        obs_light = obs_seed = goal_light = goal_seed = empty
+        if light is not None:
+            (op, os_), (gp, gs) = light
+            obs_light, obs_seed, goal_light, goal_seed = (
+                torch.from_numpy(np.ascontiguousarray(v[rows])) for v in (op, os_, gp, gs))
         crop_rows, theta = torch.zeros(0, dtype=torch.int64), empty
         if crop is not None:
             idx, c_scale, tx, ty = crop
@@ -444,7 +472,8 @@ class InputMaker:
         weight = np.where(batch.turning[rows], self.turn_weight, 1.0).astype(np.float32)
         return (obs_u8, goal_u8, torch.from_numpy(batch.distance[rows]),
                 torch.from_numpy(actions), torch.from_numpy(batch.action_mask[rows] * weight),
-                scale, bias, crop_rows, theta, flip_rows)
+                scale, bias, crop_rows, theta, flip_rows, obs_light, obs_seed, goal_light,
+                goal_seed)
 
     def finish(self, prepared: Tuple, device=None, dtype=None) -> Tuple:
         """(obs, goal, distance, actions, weight) tensors on ``device`` (default: where the
@@ -453,16 +482,20 @@ class InputMaker:
         torch = self.torch
         if device is not None and torch.device(device).type != "cpu":
             prepared = tuple(t.to(device, non_blocking=True) for t in prepared)
-        obs_u8, goal_u8, dist, actions, weight, scale, bias, crop_rows, theta, flip_rows = \
-            prepared
+        (obs_u8, goal_u8, dist, actions, weight, scale, bias, crop_rows, theta, flip_rows,
+         obs_light, obs_seed, goal_light, goal_seed) = prepared
         dtype = dtype or torch.float32
         dev = obs_u8.device
         obs, goal = (torch.empty(u8.shape, dtype=torch.float32, device=dev).copy_(u8)
                      for u8 in (obs_u8, goal_u8))
         jitter = (scale, bias) if scale.numel() else None
-        for x in (obs, goal):
+        relit = obs_light.numel() > 0
+        for x, light, seeds in ((obs, obs_light, obs_seed), (goal, goal_light, goal_seed)):
             f = x.shape[-1] // 3
-            if jitter is None:
+            if relit:
+                photometric.apply(x, light, seeds, torch)   # on raw 0..255, then normalised
+                sc, bi = (v.to(dev) for v in eval_offline.normalisation_affine(f))
+            elif jitter is None:
                 sc, bi = (v.to(dev) for v in eval_offline.normalisation_affine(f))
             else:
                 sc, bi = (v.repeat(1, 1, 1, f) for v in jitter)
@@ -1032,7 +1065,9 @@ def run(args, command: str) -> int:
             "epoch": step // steps_per_epoch, "step": step, "steps_per_epoch": steps_per_epoch,
             "elapsed_s": round(elapsed, 1), "elapsed_min": round(elapsed / 60.0, 2),
             "lr": lr_now(), "batch": args.batch, "seed": args.seed, "threads": args.threads,
-            "alpha": args.alpha, "augment": args.augment, "flip": args.flip,
+            "alpha": args.alpha, "augment": args.augment,
+            "light_augment": args.light_augment if args.augment else "none",
+            "light_stops": args.light_stops, "flip": args.flip,
             "turn_weight": args.turn_weight, "negative_prob": args.negative_prob,
             "dataset_balance": args.dataset_balance,
             "lr_decay": args.lr_decay, "base_lr": args.lr, "channels_last": channels_last,

@@ -45,6 +45,9 @@ gnm_test_folder(e2e e2e gnm_model)
 # their own self-tests; they run with the rest of the suite (label "python").
 add_test(NAME python_export COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/test_export.py)
 add_test(NAME python_dataset COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_gnm_dataset.py)
+# Photometric augmentation (the goal's light drawn apart) and the relit offline figure (~5 s).
+add_test(NAME python_photometric
+         COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_photometric.py)
 add_test(NAME python_train_pipeline
          COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_train_pipeline.py
                  --workdir ${CMAKE_BINARY_DIR}/test-tmp/train_pipeline)
@@ -52,5 +55,5 @@ add_test(NAME python_train_pipeline
 add_test(NAME python_train_distributed
          COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_train_distributed.py
                  --workdir ${CMAKE_BINARY_DIR}/test-tmp/train_distributed)
-set_tests_properties(python_export python_dataset python_train_pipeline python_train_distributed
-                     PROPERTIES LABELS python TIMEOUT 900)
+set_tests_properties(python_export python_dataset python_photometric python_train_pipeline
+                     python_train_distributed PROPERTIES LABELS python TIMEOUT 900)

@@ -139,8 +139,8 @@ def main() -> int:
         scores = {}
         for model in (name + ".yaml", latest):
             out = os.path.join(tmp, os.path.basename(model) + ".json")
-            run(["eval_offline.py", model, "--data", data, "--max-obs", "6", "--out", out],
-                what=f"eval_offline.py {os.path.basename(model)}")
+            run(["eval_offline.py", model, "--data", data, "--max-obs", "6", "--goal-relight",
+                 "1", "--out", out], what=f"eval_offline.py {os.path.basename(model)}")
             with open(out) as f:
                 scores[model] = json.load(f)
         sb, sc = scores[name + ".yaml"], scores[latest]
@@ -150,6 +150,13 @@ def main() -> int:
         check(abs(ab["endpoint_error"] - ac["endpoint_error"]) < 1e-3 and
               abs(ab["dist_mae"] - ac["dist_mae"]) < 1e-3,
               "bundle and checkpoint give the same scores")
+        rb, rc = sb.get("goal_relit", {}), sc.get("goal_relit", {})
+        check(rb.get("stops") == 1 and "pixel_baseline" in rb and "pairwise_acc_drop" in rb and
+              abs(rb["scores"]["all"]["dist_mae"] - rc["scores"]["all"]["dist_mae"]) < 1e-3,
+              "eval_offline --goal-relight: the same relit goals for the bundle and checkpoint")
+        check(tr.get("augment") is True and tr.get("light_augment") == "independent" and
+              tr.get("light_stops") == 1.0,
+              "the bundle records the photometric recipe (--augment: independent, 1 stop)")
 
         run(["train.py", "--data", data, "--out-dir", os.path.join(tmp, "run_c"),
              "--init-from", latest, "--steps", "1", "--batch", "4", "--no-eval",
