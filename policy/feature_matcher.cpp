@@ -58,11 +58,13 @@ ImageFeatures FeatureMatcher::detect(const cv::Mat& bgr) const {
   ImageFeatures out;
   orb_->detectAndCompute(big, cv::noArray(), keypoints, out.descriptors);
   out.azimuths.reserve(keypoints.size());
+  out.elevations.reserve(keypoints.size());
   for (const cv::KeyPoint& k : keypoints) {
     // Back to the camera's pixels: resizing maps pixel centres, (x + 0.5) / scale - 0.5.
     const float s = static_cast<float>(1.0 / kUpscale);
     const cv::Vec3d r = ray({(k.pt.x + 0.5f) * s - 0.5f, (k.pt.y + 0.5f) * s - 0.5f});
     out.azimuths.push_back(-std::atan2(r[0], r[2]));
+    out.elevations.push_back(-std::atan2(r[1], std::hypot(r[0], r[2])));
   }
   return out;
 }

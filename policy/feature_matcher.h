@@ -11,7 +11,8 @@ namespace gnm {
 
 // An image's ORB features: for each, its direction from the camera and its descriptor.
 struct ImageFeatures {
-  std::vector<double> azimuths;  // rad, + left of straight ahead, in the horizontal plane
+  std::vector<double> azimuths;    // rad, + left of straight ahead, in the horizontal plane
+  std::vector<double> elevations;  // rad, + above the horizon (the camera's pitch taken out)
   cv::Mat descriptors;           // one ORB descriptor a row
 };
 
