@@ -453,9 +453,12 @@ class InputMaker:
             scale, bias = self._jitter_tensors(*(v[rows] for v in jitter))
         obs_light = obs_seed = goal_light = goal_seed = empty
         if light is not None:
-            (op, os_), (gp, gs) = light
-            obs_light, obs_seed, goal_light, goal_seed = (
-                torch.from_numpy(np.ascontiguousarray(v[rows])) for v in (op, os_, gp, gs))
+            (op, o_seed), (gp, g_seed) = light
+            obs_light, goal_light = (torch.from_numpy(np.ascontiguousarray(v[rows]))
+                                     for v in (op, gp))
+            # the noise is drawn for the whole batch and sliced (photometric.apply)
+            obs_seed, goal_seed = (torch.tensor([sd, b, lo], dtype=torch.int64)
+                                   for sd in (o_seed, g_seed))
         crop_rows, theta = torch.zeros(0, dtype=torch.int64), empty
         if crop is not None:
             idx, c_scale, tx, ty = crop

@@ -9,7 +9,7 @@ a contrast change, plus a little per frame within the context (auto-exposure hun
 blur and sensor noise; as a camera does it, in this order:
 
     v' = clip(gain * (contrast * v + (1 - contrast) * 127.5), 0, 255)     per channel
-    v' = gaussian_blur(v', sigma)                                          some images
+    v' = blur(v', sigma)              some images (a Gaussian's spread, see _blur_rows)
     v' = clip(v' + N(0, noise^2), 0, 255)                                  every image
 
 with v the 0..255 pixel at the network's input size and gain = 2^exposure * white balance,
@@ -32,8 +32,8 @@ FRAME_STOPS = 0.1                  # each context frame's own exposure change, +
 FRAME_WHITE_BALANCE_LOG = 0.02     # and white balance, per channel
 NOISE_SIGMA = (0.0, 4.0)           # sensor noise, 0..255 levels, uniform
 BLUR_PROB = 0.3                    # share of images blurred
-BLUR_SIGMA = (0.3, 1.0)            # pixels at the network input size
-BLUR_TAPS = 7                      # kernel width (covers 3 sigma at the largest sigma)
+BLUR_SIGMA = (0.3, 0.8)            # pixels at the network input size (0.6-1.5 px at 160x120)
+BOX_PASSES = 1                     # 3x3 box filters a blur mixes in (variance 2/3 px^2 each)
 MID_GREY = 127.5
 
 # Columns of a drawn image set: per channel scale and bias, then noise sigma and blur sigma.
@@ -41,9 +41,9 @@ _NOISE, _BLUR = -2, -1
 
 
 def draw(rng: np.random.Generator, b: int, frames: int, stops: float = DEFAULT_STOPS,
-         per_frame: bool = True) -> Tuple[np.ndarray, np.ndarray]:
-    """Light of b samples of ``frames`` frames each: (params float32 [b, 6 * frames + 2],
-    noise seeds int64 [b]). One exposure, white balance, contrast, blur and noise level per
+         per_frame: bool = True) -> Tuple[np.ndarray, int]:
+    """Light of b samples of ``frames`` frames each: (params float32 [b, 6 * frames + 2], the
+    batch's noise seed). One exposure, white balance, contrast, blur and noise level per
     sample; with per_frame, each frame's exposure and white balance move a little more."""
     exposure = rng.uniform(-stops, stops, (b, 1))
     wb = rng.uniform(-WHITE_BALANCE_LOG, WHITE_BALANCE_LOG, (b, 1, 3))
@@ -56,35 +56,31 @@ def draw(rng: np.random.Generator, b: int, frames: int, stops: float = DEFAULT_S
     bias = np.broadcast_to(gain * (1 - contrast) * MID_GREY, (b, frames, 3)).reshape(b, 3 * frames)
     noise = rng.uniform(*NOISE_SIGMA, b)
     blur = np.where(rng.random(b) < BLUR_PROB, rng.uniform(*BLUR_SIGMA, b), 0.0)
-    seeds = rng.integers(0, 2 ** 62, b, dtype=np.int64)
+    seed = int(rng.integers(0, 2 ** 62))
     params = np.concatenate([scale, bias, noise[:, None], blur[:, None]], 1).astype(np.float32)
-    return params, seeds
-
-
-def _gaussian_kernels(sigma, torch):
-    """[n, BLUR_TAPS] normalised 1-D Gaussians."""
-    r = (BLUR_TAPS - 1) / 2
-    t = torch.arange(BLUR_TAPS, dtype=sigma.dtype, device=sigma.device) - r
-    k = torch.exp(-0.5 * (t[None, :] / sigma[:, None]) ** 2)
-    return k / k.sum(1, keepdim=True)
+    return params, seed
 
 
 def _blur_rows(x, rows, sigma, torch) -> None:
-    """In place: separable Gaussian blur of x[rows] ([B, H, W, C] raw values), edges clamped."""
+    """In place: blur x[rows] ([B, H, W, C] raw values) by a mix of each image with its
+    3x3-box-filtered copy (BOX_PASSES times), y = (1 - a) x + a box(x), a = 1.5 sigma^2 /
+    BOX_PASSES: the spread (second moment) of a Gaussian of that sigma, up to 0.82 px a pass.
+    Box filters run vectorised in channels_last; a Gaussian kernel per row and channel (a
+    grouped convolution) measured 5-8x slower on the CPU."""
     import torch.nn.functional as F
-    n, (h, w, c) = len(rows), x.shape[1:]
-    k = _gaussian_kernels(sigma, torch)                         # [n, taps]
-    k = k[:, None, :].expand(n, c, BLUR_TAPS).reshape(n * c, 1, BLUR_TAPS)
-    pad = BLUR_TAPS // 2
-    y = x[rows].permute(0, 3, 1, 2).reshape(1, n * c, h, w)    # one group per channel
-    y = F.conv2d(F.pad(y, (pad, pad, 0, 0), mode="replicate"), k[:, :, None, :], groups=n * c)
-    y = F.conv2d(F.pad(y, (0, 0, pad, pad), mode="replicate"), k[:, :, :, None], groups=n * c)
-    x[rows] = y.reshape(n, c, h, w).permute(0, 2, 3, 1)
+    y = x[rows].permute(0, 3, 1, 2)                               # channels_last view
+    box = y
+    for _ in range(BOX_PASSES):
+        box = F.avg_pool2d(box, 3, 1, 1, count_include_pad=False)
+    a = (1.5 * sigma * sigma / BOX_PASSES).clamp(max=1.0).view(-1, 1, 1, 1)
+    x[rows] = torch.lerp(y, box, a).permute(0, 2, 3, 1)
 
 
 def apply(x, params, seeds, torch) -> None:
     """In place on x, float [B, H, W, 3F] raw 0..255 values (frames on the channel axis), with
-    ``draw``'s params and seeds for those B rows (on any device)."""
+    ``draw``'s params for those B rows (on any device) and seeds = int64 tensor [noise seed,
+    rows of the whole batch, first row of x among them]: the noise is drawn for the whole batch
+    and sliced, so a shard of the batch gets the rows the whole batch would."""
     c = x.shape[-1]
     b = x.shape[0]
     params = params.to(x.device, x.dtype)
@@ -94,15 +90,13 @@ def apply(x, params, seeds, torch) -> None:
     rows = torch.nonzero(blur > 0).flatten()
     if len(rows):
         _blur_rows(x, rows, blur[rows], torch)
-    noise = params[:, _NOISE]
-    seeds = seeds.cpu().tolist()
-    for i in range(b):
-        if float(noise[i]) <= 0:
-            continue
-        g = torch.Generator(device=x.device)
-        g.manual_seed(int(seeds[i]))
-        n = torch.randn(x.shape[1:], generator=g, device=x.device, dtype=x.dtype)
-        x[i].add_(n, alpha=float(noise[i]))
+    seed, total, first = (int(v) for v in seeds.cpu().tolist())
+    g = torch.Generator(device=x.device)
+    g.manual_seed(seed)
+    # (normal_ in place measured 3x faster than torch.randn with a generator on the CPU)
+    noise = torch.empty((total,) + tuple(x.shape[1:]), device=x.device,
+                        dtype=x.dtype).normal_(generator=g)[first:first + b]
+    x.addcmul_(noise, params[:, _NOISE].view(b, 1, 1, 1))
     x.clamp_(0.0, 255.0)
 
 

@@ -40,8 +40,8 @@ def check(cond: bool, what: str) -> None:
 def test_draws() -> None:
     rng = np.random.default_rng(1)
     b, f = 2000, 6
-    params, seeds = ph.draw(rng, b, f, stops=1.0, per_frame=True)
-    check(params.shape == (b, 6 * f + 2) and seeds.shape == (b,), "draw: one row a sample")
+    params, seed = ph.draw(rng, b, f, stops=1.0, per_frame=True)
+    check(params.shape == (b, 6 * f + 2) and isinstance(seed, int), "draw: one row a sample")
     scale = params[:, :3 * f].reshape(b, f, 3)
     bias = params[:, 3 * f:6 * f].reshape(b, f, 3)
     contrast = 1.0 / (1.0 + bias / (scale * ph.MID_GREY))  # scale = g c, bias = g (1 - c) 127.5
@@ -72,7 +72,7 @@ def test_apply() -> None:
     params[0, :3 * f] = 2.0                                 # one stop up, nothing else
     params[1, :3 * f] = [0.5, 1.0, 1.5] * f                 # a white-balance shift
     params[2, -2] = 3.0                                     # noise only
-    seeds = torch.tensor([1, 2, 3], dtype=torch.int64)
+    seeds = torch.tensor([7, 3, 0], dtype=torch.int64)     # noise seed, batch rows, first row
     y = x.clone()
     ph.apply(y, torch.from_numpy(params), seeds, torch)
     check(torch.allclose(y[0], torch.full_like(y[0], 200.0)), "exposure: values x 2^stops")
@@ -82,20 +82,23 @@ def test_apply() -> None:
     z = x.clone()
     ph.apply(z, torch.from_numpy(params), seeds, torch)
     check(torch.equal(y, z), "the same draws, the same images")
+    w_ = x[2:].clone()
+    ph.apply(w_, torch.from_numpy(params[2:]), torch.tensor([7, 3, 2]), torch)
+    check(torch.equal(w_, y[2:]), "a shard of the batch gets the whole batch's noise rows")
     # Blur: an edge is softened, a flat image is not changed.
     e = torch.zeros((1, h, w, 3))
     e[:, :, w // 2:] = 200.0
     bp = np.zeros((1, 8), np.float32)
     bp[:, :3] = 1.0
     bp[:, -1] = 1.0
-    ph.apply(e, torch.from_numpy(bp), torch.zeros(1, dtype=torch.int64), torch)
+    ph.apply(e, torch.from_numpy(bp), torch.tensor([0, 1, 0]), torch)
     row = e[0, h // 2, :, 0]
     check(0 < float(row[w // 2 - 1]) < 100 < float(row[w // 2]) < 200 and
           float(row[0]) == 0 and abs(float(row[-1]) - 200) < 1e-3, "blur softens an edge only")
     sat = torch.full((1, 4, 4, 3), 250.0)
     sp = np.zeros((1, 8), np.float32)
     sp[:, :3] = 2.0
-    ph.apply(sat, torch.from_numpy(sp), torch.zeros(1, dtype=torch.int64), torch)
+    ph.apply(sat, torch.from_numpy(sp), torch.tensor([0, 1, 0]), torch)
     check(float(sat.max()) == 255.0, "a brighter exposure saturates at 255")
 
 
