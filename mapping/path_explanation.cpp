@@ -24,17 +24,32 @@ std::string explainNoPath(const TopoMap& map, NodeId from, NodeId to) {
   const bool back =
       a.traversal == b.traversal && (b.time < a.time || (b.time == a.time && to < from));
   std::string s = "no path from " + nodeText(from) + (back ? " back to " : " to ") + nodeText(to);
-  bool joined = false;
-  for (const auto& c : map.components()) {
-    if (std::binary_search(c.begin(), c.end(), from))
-      joined = std::binary_search(c.begin(), c.end(), to);
-  }
-  if (!joined)
+  const std::vector<std::vector<NodeId>> parts = map.components();
+  const std::vector<NodeId>* part = nullptr;  // the one `from` is in
+  for (const auto& c : parts)
+    if (std::binary_search(c.begin(), c.end(), from)) part = &c;
+  if (!std::binary_search(part->begin(), part->end(), to))
     return s + ": no edge joins them, not even one way (" + nodeText(from) + " is on " +
            traversalText(map, a.traversal) + ", " + nodeText(to) + " on " +
            traversalText(map, b.traversal) +
            "); link the traversals with `gnm map link MAP --model M` where they pass the same "
            "places, or record one between them with `gnm map record --append`";
+  // Traversals with no node joined to theirs: recorded, perhaps the other way, but not linked.
+  std::string apart;
+  for (int t : map.traversals()) {
+    const auto nodes = map.traversalNodes(t);
+    const bool joined = std::any_of(nodes.begin(), nodes.end(), [&](NodeId n) {
+      return std::binary_search(part->begin(), part->end(), n);
+    });
+    if (!joined) apart += (apart.empty() ? "" : ", ") + traversalText(map, t);
+  }
+  if (!apart.empty())
+    return s + ": edges point the way each traversal was driven, and " + apart +
+           " is not joined to the part of the map they are on; link the map with `gnm map link "
+           "MAP --model M` (it joins places the model finds close, seen facing the same way), or "
+           "record a traversal from " +
+           nodeText(from) + "'s place to " + nodeText(to) +
+           "'s with `gnm map record --append` and link it";
   const std::vector<int> traversals = map.traversals();
   const std::string fix = "record " + std::string(back ? "the return" : "one that does") +
                           " with `gnm map record --append`, driving from " + nodeText(from) +

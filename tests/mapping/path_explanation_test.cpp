@@ -53,6 +53,18 @@ TEST(ExplainNoPath, TraversalsThatNoEdgeJoinsAreToldToLink) {
   EXPECT_TRUE(has(s, "`gnm map link")) << s;
 }
 
+TEST(ExplainNoPath, AReturnThatIsNotLinkedIsToldToLink) {
+  TopoMap m;
+  chain(m, 0, 0, 5);
+  chain(m, 1, 5, 5);  // the return, recorded but joined to nothing
+  const std::string s = explainNoPath(m, 4, 0);
+  EXPECT_TRUE(has(s,
+                  "no path from node 4 back to node 0: edges point the way each traversal was "
+                  "driven, and traversal 1 (node 5 to node 9) is not joined"))
+      << s;
+  EXPECT_TRUE(has(s, "`gnm map link MAP --model M`")) << s;
+}
+
 TEST(ExplainNoPath, LinkedTraversalsAllDrivenOneWayNameEveryTraversal) {
   TopoMap m;
   chain(m, 0, 0, 5);
