@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "core/text.h"
+#include "mapping/world_start.h"
 #include "policy/mission.h"
 #include "policy/mission_runner.h"
 #include "policy/navigator_setup.h"
@@ -20,6 +21,7 @@
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
 #include "robots/sim/sim_options.h"
+#include "robots/sim/start_noise.h"
 #include "robots/sim/world.h"
 
 namespace gnm::cli {
@@ -38,9 +40,50 @@ struct LoadedMission {
   Mission mission;
   RobotConfig robot;
   std::unique_ptr<NavigatorSetup> setup;
+  // Simulated: the robot, already put down where the mission starts, and that pose.
+  std::unique_ptr<Robot> sim_robot;
+  sim::SimOptions sim;
+  std::optional<NodeId> start_node;  // where the robot starts in the map, when known
 };
 
-LoadedMission loadMission(const std::string& path) {
+// Puts the simulated robot down at sim.start, or else near the map's teach start (the simulator
+// harness reads that pose from the map; the navigator never sees it). Returns the node the robot
+// starts at, when it is known.
+std::optional<NodeId> placeSimRobot(LoadedMission& l, bool realtime) {
+  const Mission& m = l.mission;
+  l.sim.world = sim::World::loadShared(m.world);
+  l.sim.seed = m.seed;
+  l.sim.realtime = realtime;
+  if (m.start) {
+    l.sim.start = m.start;
+    try {
+      l.sim_robot = makeRobot(l.robot, &l.sim);
+    } catch (const InputError& e) {
+      throw ConfigError(m.file, m.start_line, "sim.start", e.what());
+    }
+    return std::nullopt;
+  }
+  const TeachStart teach = teachStart(l.setup->store(), l.setup->map());
+  if (!teach.pose)
+    throw ConfigError(m.file, m.world_line, "sim",
+                      "expected sim.start: [x, y, yaw]: the map " + m.map +
+                          " does not keep where its first node (node " +
+                          std::to_string(teach.node) + ", traversal " +
+                          std::to_string(teach.traversal) +
+                          ") was in the world (recorded before gnm kept it, imported, or not in "
+                          "the simulator)");
+  sim::Rng rng(m.seed);
+  try {
+    l.sim_robot = sim::makeRobotNear(l.robot, l.sim, *teach.pose, sim::StartNoise{}, rng);
+  } catch (const InputError& e) {
+    throw ConfigError(m.file, m.world_line, "sim",
+                      "the map's teach start (node " + std::to_string(teach.node) +
+                          ") is not a free pose in " + m.world + ": " + e.what());
+  }
+  return teach.node;
+}
+
+LoadedMission loadMission(const std::string& path, bool realtime = false) {
   LoadedMission l;
   l.mission = Mission::load(path);
   const Mission& m = l.mission;
@@ -59,6 +102,8 @@ LoadedMission loadMission(const std::string& path) {
   l.setup = at(m.map_line, "map",
                [&] { return std::make_unique<NavigatorSetup>(m.map, m.model, l.robot); });
   validateMission(m, *l.setup);
+  if (!m.world.empty()) l.start_node = placeSimRobot(l, realtime);
+  checkMissionRoutes(m, *l.setup, l.start_node);
   return l;
 }
 
@@ -92,17 +137,11 @@ void describeSteps(std::ostream& out, const std::vector<MissionStep>& steps, int
 
 int runMission(CommandContext& ctx, const std::string& path, const std::string& log_arg, bool json,
                bool realtime) {
-  LoadedMission l = loadMission(path);
+  LoadedMission l = loadMission(path, realtime);
   const Mission& m = l.mission;
-  sim::SimOptions so;
   const bool simulated = !m.world.empty();
-  if (simulated) {
-    so.world = sim::World::loadShared(m.world);
-    so.seed = m.seed;
-    so.realtime = realtime;
-    so.start = m.start;
-  }
-  auto robot_ptr = makeRobot(l.robot, simulated ? &so : nullptr);
+  std::unique_ptr<Robot> robot_ptr =
+      simulated ? std::move(l.sim_robot) : makeRobot(l.robot, nullptr);
   Robot& robot = *robot_ptr;
   const std::string log_dir = !log_arg.empty() ? log_arg
                               : !m.log.empty() ? m.log
@@ -219,6 +258,16 @@ void registerMissionCommands(CLI::App& app, CommandContext& ctx) {
           ctx.out << *path << ": ok: robot " << l.robot.name << ", map " << l.mission.map << " ("
                   << l.setup->map().nodeCount() << " nodes), " << l.mission.goCount() << " go steps"
                   << (l.mission.world.empty() ? "" : ", simulated in " + l.mission.world) << "\n";
+          if (l.sim.start) {
+            char pose[96];
+            std::snprintf(pose, sizeof pose, "(%.2f, %.2f, %.2f)", l.sim.start->x(),
+                          l.sim.start->y(), l.sim.start->yaw());
+            ctx.out << "  start: " << pose << " in the world, "
+                    << (l.start_node
+                            ? "near node " + std::to_string(*l.start_node) + " (the teach start)"
+                            : std::string("from sim.start"))
+                    << "\n";
+          }
           describeSteps(ctx.out, l.mission.steps, 2);
           return 0;
         });

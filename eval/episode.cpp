@@ -1,7 +1,6 @@
 #include "eval/episode.h"
 
 #include <cmath>
-#include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/errors.h"
@@ -14,11 +13,13 @@
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/run_log.h"
+#include "policy/view_place_check.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
 #include "robots/sim/rng.h"
 #include "robots/sim/route_planner.h"
 #include "robots/sim/sim_options.h"
+#include "robots/sim/start_noise.h"
 #include "robots/teleop/path_teleop.h"
 
 namespace gnm::eval {
@@ -27,8 +28,6 @@ namespace fs = std::filesystem;
 namespace {
 // Seconds of robot time without a camera frame before a teach traversal is abandoned.
 constexpr double kNoFrameLimit = 5.0;
-// Start poses drawn until one is free of obstacles.
-constexpr int kStartDraws = 50;
 }  // namespace
 
 std::optional<TeleopPath> planTeachRoute(const sim::World& world, const RobotConfig& robot,
@@ -130,7 +129,8 @@ MapBuild buildGnmMap(const fs::path& chain_dir, const fs::path& out_dir, GnmMode
   store.save(map);
   map = store.load();
   NodeEmbeddings embeddings(model, map, images);
-  b.links = Linker(model, images).link(map, embeddings).added.size();
+  ViewPlaceCheck place(traversalCameras(store));
+  b.links = Linker(model, images, {}, &place).link(map, embeddings).added.size();
   store.save(map);
   embeddings.computeAll();
   store.saveEmbeddings(model.name(), embeddings.all());
@@ -192,25 +192,13 @@ EpisodeResult runEpisode(const EpisodeSpec& spec, const EpisodeTask& task, GnmMo
   // The task's start, with Gaussian noise where it asks for it, redrawn while it overlaps
   // something.
   sim::Rng rng(spec.seed);
-  std::unique_ptr<Robot> robot_ptr;
   sim::SimOptions so;
   so.world = spec.world;
   so.seed = spec.seed;
   so.degradations = spec.degradations;
   so.appearance_applied = spec.degradations.anyWorld();  // spec.world carries them
   const StartNoise noise = task.start_noise ? spec.start_noise : StartNoise{0.0, 0.0};
-  for (int k = 0; !robot_ptr; ++k) {
-    const double yaw_sd = noise.yaw_deg * std::numbers::pi / 180.0;
-    so.start = k + 1 < kStartDraws ? Pose2(task.start.x() + noise.position * rng.normal(),
-                                           task.start.y() + noise.position * rng.normal(),
-                                           task.start.yaw() + yaw_sd * rng.normal())
-                                   : task.start;
-    try {
-      robot_ptr = makeRobot(robot, &so);
-    } catch (const InputError&) {
-      if (k + 1 >= kStartDraws) throw;
-    }
-  }
+  std::unique_ptr<Robot> robot_ptr = sim::makeRobotNear(robot, so, task.start, noise, rng);
   Robot& r = *robot_ptr;
   const GroundTruth& gt = *groundTruthOf(r);
   const double start_clearance = gt.clearance();

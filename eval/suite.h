@@ -8,6 +8,7 @@
 
 #include "robots/robot_config.h"
 #include "robots/sim/degradations.h"
+#include "robots/sim/start_noise.h"
 #include "robots/sim/world_generator.h"
 
 namespace gnm::eval {
@@ -75,10 +76,7 @@ struct DegradationSpec {
   sim::Degradations degradations;
 };
 
-struct StartNoise {
-  double position = 0.1;  // metres, standard deviation per axis
-  double yaw_deg = 5.0;   // degrees, standard deviation
-};
+using StartNoise = sim::StartNoise;  // a teach start's noise: 0.1 m per axis, 5 degrees
 
 struct EpisodeLimits {
   // Navigation time limit: max(min_time, time_factor * the teach traversal's duration).
