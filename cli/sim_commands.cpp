@@ -371,7 +371,7 @@ void addView(CLI::App* world_cmd, CommandContext& ctx) {
 void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
   struct Opts {
     std::string world, robot, from, to, out;
-    double length = 10, time = 10, spacing = 0.2, speed = 0;
+    double length = 10, time = 10, spacing = 0.2, speed = 0, margin = sim::RouteRequest{}.margin;
     int iterations = 3000;
     std::uint64_t seed = 1;
     bool json = false;
@@ -393,6 +393,8 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
   c->add_option("--iterations", o->iterations, "RRT* iterations (default 3000)");
   c->add_option("--time", o->time, "Planning time cap in seconds (default 10)");
   c->add_option("--spacing", o->spacing, "Metres between waypoints (default 0.2)");
+  c->add_option("--margin", o->margin, "Clearance kept beyond the robot's radius (m)")
+      ->capture_default_str();
   c->add_option("--speed", o->speed,
                 "Driving speed written into the path (m/s; default the robot's max_v)");
   c->add_option("--out", o->out, "Output path file (.yaml)")->required();
@@ -410,6 +412,8 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
       req.iterations = o->iterations;
       req.time_limit = o->time;
       req.spacing = o->spacing;
+      if (!(o->margin >= 0)) throw InputError("--margin: expected metres >= 0");
+      req.margin = o->margin;
       const World w = World::load(o->world);
       const sim::RoutePlanner planner(w, robot);
       const sim::Route route = planner.plan(req);
