@@ -69,6 +69,36 @@ TEST(ContextBuffer, NearestFrameFillsASlotWithJitter) {
   EXPECT_EQ(ctx[2].sequence, 2u);
 }
 
+TEST(ContextBuffer, AWiderToleranceFillsADroppedFramesSlotWithANeighbour) {
+  ContextBuffer strict(2, 0.25), lenient(2, 0.25, 1.5);
+  for (ContextBuffer* buf : {&strict, &lenient}) {
+    buf->push(frameAt(0.0, 0));
+    buf->push(frameAt(0.5, 2));  // the frame at 0.25 was dropped
+  }
+  EXPECT_FALSE(strict.ready());
+  ASSERT_TRUE(lenient.ready());  // the middle slot takes a neighbour
+  const auto ctx = *lenient.context();
+  EXPECT_EQ(ctx[2].sequence, 2u);
+  EXPECT_EQ(ctx[0].sequence, 0u);
+  EXPECT_NEAR(ContextBuffer::span(ctx), 0.5, 1e-12);
+}
+
+TEST(ContextBuffer, OneFrameInFourDroppedStillGivesAContextNearlyEveryFrame) {
+  ContextBuffer strict(5, 0.25), lenient(5, 0.25, 1.5);
+  std::uint64_t state = 12345;  // a fixed LCG: the same drops every run
+  int arrived = 0, strict_ready = 0, lenient_ready = 0;
+  for (int i = 0; i < 400; ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    if ((state >> 33) % 4 == 0) continue;  // dropped
+    for (ContextBuffer* buf : {&strict, &lenient}) buf->push(frameAt(i * 0.25, i));
+    ++arrived;
+    strict_ready += strict.ready();
+    lenient_ready += lenient.ready();
+  }
+  EXPECT_LT(strict_ready, arrived / 2);
+  EXPECT_GT(lenient_ready, arrived * 85 / 100);
+}
+
 TEST(ContextBuffer, TimeGoingBackwardsRestarts) {
   ContextBuffer buf(1, 0.25);
   buf.push(frameAt(10.0, 0));
@@ -90,6 +120,7 @@ TEST(ContextBuffer, ZeroContextIsTheNewestFrame) {
 TEST(ContextBuffer, RejectsBadParameters) {
   EXPECT_THROW(ContextBuffer(-1, 0.25), std::invalid_argument);
   EXPECT_THROW(ContextBuffer(5, 0.0), std::invalid_argument);
+  EXPECT_THROW(ContextBuffer(5, 0.25, 0.0), std::invalid_argument);
 }
 
 }  // namespace
