@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   if (!ctx.run) return 0;
   try {
     return ctx.run();
+  } catch (const gnm::GoalRefused& e) {
+    std::cerr << "gnm: refused: " << e.what() << "\n";
+    return kExitFailure;
   } catch (const gnm::InputError& e) {
     std::cerr << "gnm: error: " << e.what() << "\n";
     return kExitBadInput;

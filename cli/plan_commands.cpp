@@ -2,6 +2,8 @@
 #include <iomanip>
 
 #include "cli/command_context.h"
+#include "cli/plan_image.h"
+#include "core/errors.h"
 #include "core/json_writer.h"
 #include "mapping/map_store.h"
 #include "mapping/path_explanation.h"
@@ -25,17 +27,34 @@ void writeNodeJson(JsonWriter& j, const MapNode& n) {
 
 void registerPlanCommands(CLI::App& app, CommandContext& ctx) {
   auto* cmd = app.add_subcommand(
-      "plan", "The subgoal sequence Dijkstra picks through a map (exit 1 when there is no path)");
+      "plan",
+      "The subgoal sequence Dijkstra picks through a map (exit 1 when there is no path), or "
+      "with --to-image where a goal photo would be placed (exit 1 when it would be refused)");
   auto dir = std::make_shared<std::string>();
   auto from = std::make_shared<std::string>();
   auto to = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto image = std::make_shared<PlanImageArgs>();
   cmd->add_option("map", *dir, "The map directory")->required();
-  cmd->add_option("--from", *from, "Start node (id or name)")->required();
-  cmd->add_option("--to", *to, "Goal node (id or name)")->required();
+  cmd->add_option("--from", *from, "Start node (id or name)");
+  auto* to_opt = cmd->add_option("--to", *to, "Goal node (id or name)");
+  cmd->add_option("--to-image", image->image,
+                  "A goal photo: say which node it shows and whether the navigator would take it")
+      ->excludes(to_opt);
+  cmd->add_option("--model", image->model,
+                  "With --to-image: the model bundle (default: the one that scored the map)");
+  cmd->add_option("--robot", image->robot,
+                  "With --to-image: the robot's camera (default: the robot that recorded the map)");
   cmd->add_flag("--json", *json, "Print JSON");
-  cmd->callback([&ctx, dir, from, to, json] {
-    ctx.run = [&ctx, dir, from, to, json] {
+  cmd->callback([&ctx, dir, from, to, json, image] {
+    ctx.run = [&ctx, dir, from, to, json, image] {
+      if (!image->image.empty()) {
+        image->map = *dir;
+        image->json = *json;
+        return planToImage(ctx, *image);
+      }
+      if (from->empty() || to->empty())
+        throw InputError("give --from A and --to B, or --to-image G.png");
       MapStore store = MapStore::open(*dir);
       const TopoMap map = store.load();
       const NodeId a = map.resolve(*from), b = map.resolve(*to);

@@ -12,6 +12,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A goal the navigator declines before moving, though nothing in the input is malformed: a
+// photo of no mapped place, or of several. The CLI reports it as one line and exits with 1.
+class GoalRefused : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // A configuration file error that names where it is and what was expected:
 // "robot.yaml:12: camera.fov: expected a number in (0, 200] for a fisheye camera, got 230".
 class ConfigError : public InputError {

@@ -26,6 +26,15 @@ constexpr std::size_t kTaughtWaypoints = 8;
 // (corners tracked from the map image into both must still find them).
 constexpr std::size_t kMotionFrames = 6;
 constexpr double kMaxMotionBaseline = 0.5;  // m
+// Near the goal but the frame does not show its image: the final approach servos on the goal's
+// image at half the step cap for at most this many metres; then the robot stops and says so.
+constexpr double kFinalApproach = 0.6;  // m
+// The servo needs this many matches with the goal's image (fewer: the GNM's waypoints, turned by
+// the visual bearing, approach instead); it turns in place until the turn is under kAligned,
+// then goes forward while the scene looks smaller than in the photo (the photo is ahead).
+constexpr int kServoMatches = 12;
+constexpr double kAligned = 10.0 * std::numbers::pi / 180.0;
+constexpr std::size_t kServoWaypoints = 5;
 
 NavigatorOptions::NavigatorOptions() {
   localizer.relocalise_above = kRelocaliseAbove;
@@ -42,7 +51,9 @@ NavigatorOptions NavigatorOptions::authors() {
   o.localizer.switch_after = 1;
   o.close_threshold = 3.0;
   o.goal_threshold = std::numeric_limits<double>::infinity();
-  o.goal_absent_above = std::numeric_limits<double>::infinity();
+  o.goal_vouch.check_views = false;
+  o.goal_vouch.absent_above = std::numeric_limits<double>::infinity();
+  o.arrival_evidence = false;
   o.advance_on_subgoal_distance = false;
   o.subgoal_ahead = 0;
   o.progress_slack = 0.0;
@@ -67,11 +78,13 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       options_(options),
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
+      views_(bearing_.matcher(), options.views),
+      voucher_(map, images, model, localizer_, views_, options.goal_vouch),
       parallax_(bearing_.matcher()),
       tracker_(map, robot, options.taught),
       verifier_(bearing_, options.verify_matches),
       planner_(map),
-      buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate) {
+      buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate, options.context_slot_tolerance) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
   if (!(options_.close_threshold > 0) || !(options_.goal_threshold > 0))
     throw std::invalid_argument("Navigator: close and goal thresholds must be > 0");
@@ -85,6 +98,9 @@ void Navigator::setGoal(NodeId goal) {
   map_.node(goal);  // InputError for an unknown node
   goal_ = goal;
   goal_image_.release();
+  goal_features_.reset();
+  goal_place_.clear();
+  goal_view_.reset();
   setPath({});
 }
 
@@ -146,22 +162,14 @@ bool Navigator::gate(Localization& loc) {
   return true;
 }
 
-GoalMatch Navigator::setGoalImage(const cv::Mat& image) {
+GoalVouch Navigator::setGoalImage(const cv::Mat& image) {
   if (image.empty()) throw InputError("the goal image is empty");
-  const GoalMatch match = localizer_.localizeImage(image);
-  if (match.node < 0) throw InputError("the goal image could not be placed in the map");
-  if (match.distance > options_.goal_absent_above) {
-    char why[256];
-    std::snprintf(why, sizeof why,
-                  "the goal image shows no place of the map: the nearest node, %d, is predicted "
-                  "%.1f steps from it (a mapped place is at most %.1f); record a traversal "
-                  "that passes there, or give another photo",
-                  static_cast<int>(match.node), match.distance, options_.goal_absent_above);
-    throw InputError(why);
-  }
-  setGoal(match.node);
+  const GoalVouch vouch = voucher_.vouch(image);
+  if (!vouch.accepted()) throw GoalRefused(vouch.explain(map_));
+  setGoal(vouch.node);
   goal_image_ = image;
-  return match;
+  goal_place_ = vouch.place;
+  return vouch;
 }
 
 void Navigator::reset() {
@@ -174,6 +182,7 @@ void Navigator::reset() {
   place_confirmed_ = false;
   fixed_this_run_ = false;
   driven_this_run_ = 0;
+  approach_start_.reset();
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -205,6 +214,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   const auto context = buffer_.context();
   if (!context) return s;
   s.ready = true;
+  s.context_span = ContextBuffer::span(*context);
   std::vector<cv::Mat> images;
   images.reserve(context->size());
   for (const Frame& f : *context) images.push_back(f.image);
@@ -233,7 +243,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
     if (s.verified || loc.distance <= options_.weak_localisation_above) place_confirmed_ = true;
   }
   if (std::find(path_.begin(), path_.end(), here) == path_.end()) {
-    const auto planned = planner_.plan(here, goal_);
+    const auto planned = planToGoal(here);
     if (!planned) {
       s.no_path = true;
       return s;
@@ -269,39 +279,34 @@ NavigatorStep Navigator::step(const Frame& frame) {
       taught = tracker_.propose(kTaughtWaypoints);
     }
   }
-  // The model's distance alone may end the run only where the taught path agrees it is near.
+  // The model's distance may start the arrival check only where the taught path agrees the
+  // robot is near.
   bool may_reach = true;
+  bool at_taught_end = false;
   if (taught) {
     s.taught_pose = tracker_.pose();
     s.mount_yaw = tracker_.mountYaw();
     s.taught_remaining = taught->remaining;
-    // Reached by the taught geometry: at the path's end (within half a control period's travel)
-    // while the localiser agrees the robot is among the last nodes, or the goal's image shares
-    // as many feature matches with the frame as a verified place needs. Only where something
-    // has confirmed a place this run: a path dead-reckoned from a blind model's guess ends
-    // wherever that guess put it, and in the open the goal's far scenery matches from metres
-    // away (a Tello 4.2 m short, campus_1504, degradations_fresh).
     const double step_m = options_.max_step > 0
                               ? std::min(options_.max_step, robot_.metresPerWaypointUnit())
                               : robot_.metresPerWaypointUnit();
     may_reach = taught->remaining <= std::max(0.5, 3 * step_m);
-    if (path_.back() == goal_ && taught->remaining <= std::max(0.05, 0.5 * step_m)) {
-      // An image goal is met only where the current frame shows it: the end of the path is
-      // the node the photo was matched to, not the photo's place.
-      const bool evidence = goal_image_.empty() ? (i + 3 >= path_.size() || seesGoal(images.back()))
-                                                : goalInView(images);
-      if (place_confirmed_ && evidence) {
-        s.reached = true;
-        s.subgoal = goal_;
-        s.subgoal_distance = loc.distance;
-        return s;
-      }
-      s.unconfirmed_end = !place_confirmed_;
+    // At the path's end (within half a control period's travel): reached only where the frame
+    // shows the goal's image. The end of the path is where the map's odometry says the goal
+    // node is, dead-reckoned from wherever the localiser put the robot.
+    at_taught_end = path_.back() == goal_ && taught->remaining <= std::max(0.05, 0.5 * step_m);
+    if (at_taught_end && confirmArrival(images, s, std::nullopt)) {
+      s.reached = true;
+      s.subgoal = goal_;
+      s.subgoal_distance = loc.distance;
+      return s;
     }
   }
 
-  // At the goal node: done, unless the goal is an image to close in on.
-  if (may_reach && here == goal_ && goal_image_.empty() && loc.distance < options_.goal_threshold) {
+  // At the goal node: reached where the frame shows its image, unless the goal is a photo to
+  // close in on.
+  if (may_reach && here == goal_ && goal_image_.empty() && loc.distance < options_.goal_threshold &&
+      confirmArrival(images, s, std::nullopt)) {
     s.reached = true;
     s.subgoal = goal_;
     s.subgoal_distance = loc.distance;
@@ -314,7 +319,8 @@ NavigatorStep Navigator::step(const Frame& frame) {
     p = model_.predict(images, goal_image_);
     checkPrediction(p);
     s.subgoal_distance = p.distance;
-    if (may_reach && p.distance < options_.goal_threshold) {
+    if (may_reach && p.distance < options_.goal_threshold &&
+        confirmArrival(images, s, p.distance)) {
       s.reached = true;
       return s;
     }
@@ -336,14 +342,33 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.subgoal_distance = p.distance;
     target_image = images_.get(map_.node(path_[target]));
     if (may_reach && path_[target] == goal_ && goal_image_.empty() &&
-        p.distance < options_.goal_threshold) {
+        p.distance < options_.goal_threshold && confirmArrival(images, s, p.distance)) {
       s.reached = true;
       return s;
     }
   }
-  s.waypoints = toWaypoints(p);
-  const double weight = taught ? options_.taught_path_weight : 0.0;
-  if (weight < 1 && options_.bearing_gain > 0 && !target_image.empty()) {
+  // The final approach: near the goal by the map, not by the frame. The taught path has nothing
+  // left to replay; a visual servo on the goal's image closes in (or, without matches to servo
+  // on, the GNM's waypoints turned by the bearing).
+  const bool approaching =
+      options_.arrival_evidence && (at_taught_end || (!taught && !s.arrival.empty()));
+  std::vector<NormalisedWaypoint> servo;
+  if (approaching) {
+    s.unconfirmed_end = true;
+    if (!approach_start_) approach_start_ = driven_this_run_;
+    servo = servoWaypoints();
+    // Facing the photo's way with the scene as big as in it or bigger, and still not the same
+    // view: the photo is not ahead, and going on only drives away from the map.
+    const bool nothing_ahead = goal_view_ && goal_view_->matches >= kServoMatches &&
+                               std::abs(goal_view_->yaw) < kAligned && goal_view_->scale >= 1.0;
+    if (nothing_ahead || driven_this_run_ - *approach_start_ > kFinalApproach) {
+      s.approach_failed = true;
+      return s;
+    }
+  }
+  s.waypoints = servo.empty() ? toWaypoints(p) : servo;
+  const double weight = taught && !approaching ? options_.taught_path_weight : 0.0;
+  if (servo.empty() && weight < 1 && options_.bearing_gain > 0 && !target_image.empty()) {
     if (const auto b = bearing_.estimate(images.back(), target_image)) {
       s.bearing = options_.bearing_gain * b->bearing;
       const double c = std::cos(*s.bearing), sn = std::sin(*s.bearing);
@@ -370,11 +395,41 @@ NavigatorStep Navigator::step(const Frame& frame) {
       w.sin_yaw = std::sin(yaw);
     }
   }
-  const bool cautious = !fixed_this_run_ && driven_this_run_ < options_.cautious_start;
+  const bool cautious =
+      approaching || (!fixed_this_run_ && driven_this_run_ < options_.cautious_start);
   s.command =
       capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_),
               cautious ? 0.5 * options_.max_step : options_.max_step);
   return s;
+}
+
+std::optional<PlannedPath> Navigator::planToGoal(NodeId here) {
+  if (goal_place_.size() <= 1) return planner_.plan(here, goal_);
+  std::optional<PlannedPath> best;
+  for (NodeId end : goal_place_) {
+    auto path = planner_.plan(here, end);
+    if (path && (!best || path->cost < best->cost)) best = std::move(path);
+  }
+  if (best && best->nodes.back() != goal_) {
+    goal_ = best->nodes.back();
+    goal_features_.reset();  // the goal's image is the photo: nothing else changes
+  }
+  return best;
+}
+
+std::vector<NormalisedWaypoint> Navigator::servoWaypoints() const {
+  if (!goal_view_ || goal_view_->matches < kServoMatches) return {};
+  const double yaw = goal_view_->yaw;
+  // Forward one waypoint unit over the arc while aligned and the photo is ahead; a few
+  // centimetres otherwise, which the controller turns to face.
+  const double reach = std::abs(yaw) < kAligned && goal_view_->scale < 1.0 ? 1.0 : 0.05;
+  std::vector<NormalisedWaypoint> out;
+  for (std::size_t k = 1; k <= kServoWaypoints; ++k) {
+    const double share = static_cast<double>(k) / kServoWaypoints;
+    const double a = yaw * share, d = reach * share;
+    out.push_back({d * std::cos(a), d * std::sin(a), std::cos(a), std::sin(a)});
+  }
+  return out;
 }
 
 std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const Frame& frame,
@@ -428,20 +483,35 @@ const Frame* Navigator::motionPartner(const Frame& frame, const Pose2& mount) co
   return nullptr;
 }
 
-bool Navigator::goalInView(const std::vector<cv::Mat>& context) {
-  if (seesGoal(context.back())) return true;
-  const GnmPrediction p = model_.predict(context, goal_image_);
-  checkPrediction(p);
-  return p.distance < options_.goal_threshold;
-}
-
-bool Navigator::seesGoal(const cv::Mat& frame) {
-  // A localiser blind to this camera (moved, or the model's distances flat) cannot agree that
-  // the robot is at the end; feature matches with the goal's image can.
-  if (options_.verify_matches <= 0) return false;
+bool Navigator::confirmArrival(const std::vector<cv::Mat>& context, NavigatorStep& s,
+                               std::optional<double> model_distance) {
+  if (!options_.arrival_evidence) return true;
   const cv::Mat goal = goal_image_.empty() ? images_.get(map_.node(goal_)) : goal_image_;
-  const auto b = bearing_.estimate(frame, goal);
-  return b && b->matches >= options_.verify_matches;
+  if (!goal_features_) goal_features_ = views_.matcher().detect(goal);
+  const ViewComparison view =
+      views_.compare(views_.matcher().detect(context.back()), *goal_features_);
+  goal_view_ = view;
+  if (view.same_place) {
+    s.arrival = "the frame shows the goal's image: " + view.str();
+    return true;
+  }
+  if (view.textured) {
+    s.arrival = "the frame does not show the goal's image: " + view.str();
+    return false;
+  }
+  // Too little texture for geometry: the model's word, from the current context.
+  if (!model_distance) {
+    const GnmPrediction p = model_.predict(context, goal);
+    checkPrediction(p);
+    model_distance = p.distance;
+  }
+  char why[160];
+  std::snprintf(why, sizeof why,
+                "too little texture to check the view (%s); the model puts the "
+                "goal's image %.1f steps away",
+                view.str().c_str(), *model_distance);
+  s.arrival = why;
+  return *model_distance < options_.goal_threshold;
 }
 
 bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {

@@ -14,10 +14,12 @@
 #include "mapping/node_images.h"
 #include "mapping/planner.h"
 #include "mapping/topo_map.h"
+#include "policy/goal_voucher.h"
 #include "policy/navigator_model.h"
 #include "policy/parallax_pose.h"
 #include "policy/place_verifier.h"
 #include "policy/taught_path.h"
+#include "policy/view_check.h"
 #include "policy/visual_bearing.h"
 #include "robots/controllers/waypoint_controller.h"
 #include "robots/robot.h"
@@ -30,14 +32,21 @@ struct NavigatorOptions {
   LocalizerOptions localizer;
   // The authors' close_threshold (model steps): a subgoal this near is passed for the next one.
   double close_threshold = 3.0;
-  // Reached: localised at the goal node (or, for an image goal, predicted to be this near the
-  // goal image) with the predicted distance under this many steps.
+  // Near the goal: localised at the goal node (or, for an image goal, predicted to be this near
+  // the goal image) with the predicted distance under this many steps. Near is not reached:
+  // see arrival_evidence.
   double goal_threshold = 3.0;
-  // A goal image predicted farther than this many steps from every node it was scored against
-  // shows no place of the map: it is refused before the robot moves (infinity: never). The
-  // model is trained to put frames of other trajectories 20 steps away and goals up to 20 steps
-  // ahead at their offset, so a photo taken at a mapped place is a few steps from its node.
-  double goal_absent_above = 10.0;
+  // Where a goal photo was taken in the map, and whether it is there at all (GoalVoucher).
+  GoalVouchOptions goal_vouch;
+  // Feature geometry between two views (ViewCheck): the goal photo against node images, and the
+  // current frame against the goal's image on arrival.
+  ViewCheckOptions views;
+  // "Reached" needs evidence from the current frame against the goal's image (the photo, or
+  // the goal node's image): the same view by ViewCheck, or, where either image has too little
+  // texture to judge, the model's distance under goal_threshold. Being localised at the goal
+  // node or at the taught path's end only starts the final approach. Off: the first of those
+  // is reached (the authors' recipe).
+  bool arrival_evidence = true;
   // Pass the chosen subgoal too when the model says it is already under close_threshold (one
   // step further along the path than the authors go).
   bool advance_on_subgoal_distance = true;
@@ -87,6 +96,10 @@ struct NavigatorOptions {
   // feature matches against the current frame (PlaceVerifier): one with at least this many, and
   // 1.5 times the median candidate's, is taken over the model's pick, lost or not; 0: off.
   int verify_matches = 30;
+  // A context slot takes the frame nearest its time within this many frame periods (see
+  // ContextBuffer): 1.5 lets a dropped frame's neighbour stand in, so a camera that loses
+  // frames still gets a step nearly every frame it delivers; 0.5 needs every frame.
+  double context_slot_tolerance = 1.5;
 
   // The authors' deployment recipe (drive-any-robot navigate.py) as options, the baseline:
   // score the nodes from 4 behind to 4 ahead of the last estimate, the smallest predicted
@@ -119,10 +132,15 @@ struct NavigatorStep {
   bool gated = false;     // the localiser's estimate ran ahead of odometry and was held back
   bool bridged = false;   // lost, but driving the taught path on odometry (bridge_lost)
   bool verified = false;  // feature matches overruled the model's place (verify_matches)
-  // At the taught path's end, but nothing in the run has confirmed where the robot is (no fix
-  // against a map image, no verified place, no confident localisation): not called reached.
+  // Near the goal (at the taught path's end, or localised at the goal), but the current frame
+  // does not show the goal's image: not called reached; the approach goes on.
   bool unconfirmed_end = false;
+  // On arrival, and at the unconfirmed end: what the current frame showed of the goal's image.
+  std::string arrival;
+  // The final approach drove its limit without the frame showing the goal: stop, not reached.
+  bool approach_failed = false;
   std::size_t remaining = 0;  // nodes left on the path after the estimate
+  double context_span = 0.0;  // s, the context's oldest frame to its newest
 };
 
 // The closed loop's brain, one step per camera frame at the robot's frame_rate: the frame goes
@@ -143,8 +161,11 @@ class Navigator {
             const RobotConfig& robot, NavigatorOptions options = {});
 
   void setGoal(NodeId goal);
-  // Localises the image in the map and makes the node it is nearest from the goal.
-  GoalMatch setGoalImage(const cv::Mat& image);
+  // Places the photo in the map (GoalVoucher) and makes its node the goal; GoalRefused when the
+  // photo shows no place of the map, or two.
+  GoalVouch setGoalImage(const cv::Mat& image);
+  // Where the photo would be placed, without setting it.
+  GoalVouch vouchGoalImage(const cv::Mat& image) { return voucher_.vouch(image); }
   NodeId goal() const { return goal_; }
   const TopoMap& map() const { return map_; }
   bool hasGoalImage() const { return !goal_image_.empty(); }
@@ -166,10 +187,17 @@ class Navigator {
   bool gate(Localization& loc);
   VelocityCommand capStep(VelocityCommand command, double max_step) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
-  bool seesGoal(const cv::Mat& frame);
-  // The goal image is in view: feature matches with it (seesGoal), or the model predicts it
-  // under goal_threshold steps from the context.
-  bool goalInView(const std::vector<cv::Mat>& context);
+  // Whether the current frame shows the goal's image (arrival_evidence); says why in s.arrival.
+  // The path from `here` to the goal (to the nearest node of the goal photo's place, which then
+  // becomes the goal node); nullopt when there is none.
+  std::optional<PlannedPath> planToGoal(NodeId here);
+  // The final approach's waypoints: a visual servo on the goal's image (goal_view_), turning by
+  // its turn and going forward while the scene looks smaller than in the photo; empty when
+  // the view gives nothing to servo on.
+  std::vector<NormalisedWaypoint> servoWaypoints() const;
+  // `model_distance`: the model's steps from the context to the goal's image, when known.
+  bool confirmArrival(const std::vector<cv::Mat>& context, NavigatorStep& s,
+                      std::optional<double> model_distance);
   std::optional<ParallaxFix> parallaxFix(std::size_t reference, const Frame& frame, Pose2& robot);
   // The newest earlier frame far enough from `frame` for structure from the robot's motion.
   const Frame* motionPartner(const Frame& frame, const Pose2& mount) const;
@@ -182,6 +210,8 @@ class Navigator {
   NavigatorOptions options_;
   Localizer localizer_;
   VisualBearing bearing_;
+  ViewCheck views_;
+  GoalVoucher voucher_;
   ParallaxPose parallax_;
   TaughtPathTracker tracker_;
   PlaceVerifier verifier_;
@@ -189,6 +219,11 @@ class Navigator {
   ContextBuffer buffer_;
   NodeId goal_ = -1;
   cv::Mat goal_image_;
+  // The nodes of the goal photo's place: a path may end at any, the cheapest is taken.
+  std::vector<NodeId> goal_place_;
+  // The current frame against the goal's image at the last arrival check.
+  std::optional<ViewComparison> goal_view_;
+  std::optional<ImageFeatures> goal_features_;  // of the goal's image, detected once per goal
   std::vector<NodeId> path_;
   std::vector<double> path_arc_;  // metres along path_ to each node (recorded odometry)
   // The progress gate: the path position it was anchored at, and odometry metres since.
@@ -206,6 +241,8 @@ class Navigator {
   // For the cautious start: whether a sideways fix was taken this run, and metres driven.
   bool fixed_this_run_ = false;
   double driven_this_run_ = 0;
+  // driven_this_run_ when the final approach began (near the goal, its image not in view).
+  std::optional<double> approach_start_;
 };
 
 }  // namespace gnm

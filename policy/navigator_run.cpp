@@ -23,6 +23,8 @@ const char* toString(RunOutcome outcome) {
       return "model_failure";
     case RunOutcome::kNoFrames:
       return "no_frames";
+    case RunOutcome::kNotConfirmed:
+      return "not_confirmed";
     case RunOutcome::kCollision:
       return "collision";
     case RunOutcome::kInterrupted:
@@ -144,9 +146,8 @@ class Loop {
       if (step.replanned) event("plan", std::to_string(step.remaining) + " nodes to the goal");
       if (step.unconfirmed_end && !warned_unconfirmed_) {
         warned_unconfirmed_ = true;
-        event("info",
-              "at the taught path's end, but no image has confirmed where the robot is: not "
-              "called reached");
+        event("info", "near the goal by the map, not reached: " + step.arrival +
+                          "; approaching on the goal's image");
       }
 
       RunLogStep rec;
@@ -170,6 +171,7 @@ class Loop {
       rec.mount_yaw = step.mount_yaw;
       rec.bridged = step.bridged;
       rec.verified = step.verified;
+      rec.context_span = step.context_span;
       rec.compute_ms = compute_ms;
 
       VelocityCommand cmd;
@@ -179,8 +181,17 @@ class Loop {
       if (step.reached) {
         rec.mode = "stopped";
         finished = true;
-        reason = "localised at the goal node " + std::to_string(nav_.goal()) +
-                 fmt(", %.2f steps away", step.subgoal_distance);
+        reason = step.arrival.empty()
+                     ? "localised at the goal node " + std::to_string(nav_.goal()) +
+                           fmt(", %.2f steps away", step.subgoal_distance)
+                     : "at the goal node " + std::to_string(nav_.goal()) + ": " + step.arrival;
+      } else if (step.approach_failed) {
+        rec.mode = "stopped";
+        finished = true;
+        outcome = RunOutcome::kNotConfirmed;
+        reason = "near the goal node " + std::to_string(nav_.goal()) +
+                 " by the map, but the final approach did not bring the goal's image into view (" +
+                 step.arrival + "): stopped";
       } else {
         const SafetyMonitor::Mode before = safety_.mode();
         const SafetyMonitor::Mode mode = safety_.localised(step.lost || step.no_path);

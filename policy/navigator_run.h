@@ -19,6 +19,7 @@ enum class RunOutcome {
   kNoPath,
   kModelFailure,
   kNoFrames,
+  kNotConfirmed,  // near the goal by the map, but the camera never showed the goal's image
   kCollision,
   kInterrupted,
   kRobotFault,  // the driver gave up (a bridge died, a link was lost); it stopped the robot

@@ -83,10 +83,10 @@ ResolvedGoal NavigatorSetup::setGoal(const GoalSpec& goal) {
   ResolvedGoal r;
   navigator_->reset();
   if (goal.kind == GoalSpec::Kind::kImage) {
-    const GoalMatch m = navigator_->setGoalImage(readImage(goal.value));
-    r.node = m.node;
-    r.image_distance = m.distance;
-    r.describe = "image " + goal.value + " (nearest from node " + std::to_string(m.node) + ")";
+    const GoalVouch v = navigator_->setGoalImage(readImage(goal.value));
+    r.node = v.node;
+    r.image_distance = v.distance;
+    r.describe = "image " + goal.value + " (" + v.explain(map_) + ")";
     return r;
   }
   r.node =

@@ -111,7 +111,7 @@ std::string RunLog::stepJson(const RunLogStep& s) {
   if (s.parallax_motion) j.field("parallax_motion", true);
   if (s.bridged) j.field("bridged", true);
   if (s.verified) j.field("verified", true);
-  j.field("compute_ms", s.compute_ms).endObject();
+  j.field("context_span", s.context_span).field("compute_ms", s.compute_ms).endObject();
   return j.str();
 }
 
@@ -222,6 +222,7 @@ RunLogData RunLog::read(const fs::path& dir) {
     s.parallax_motion = n["parallax_motion"].as<bool>(false);
     s.bridged = n["bridged"].as<bool>(false);
     s.verified = n["verified"].as<bool>(false);
+    s.context_span = n["context_span"].as<double>(0);
     s.compute_ms = n["compute_ms"].as<double>(0);
     d.steps.push_back(s);
   });

@@ -33,7 +33,9 @@ namespace gnm {
 //                  when the images fixed it; parallax_motion true when the fix's structure came
 //                  from the robot's own last frames rather than two map images), bridged (true
 //                  while lost and driving the taught path on odometry), verified (true when feature
-//                  matches overruled the model's place), compute_ms.
+//                  matches overruled the model's place), context_span (seconds from the
+//                  context's oldest frame to its newest: more than context_size periods where
+//                  frames were dropped), compute_ms.
 //   events.jsonl   one JSON object an event: t, kind, message.
 //   frames/        (optional) NNNNNN.png, the camera frame of each step, by seq.
 //
@@ -79,6 +81,7 @@ struct RunLogStep {
   double mount_yaw = 0;              // rad: the camera's estimated turn on its mount
   bool bridged = false;              // lost, driving the taught path on odometry
   bool verified = false;             // feature matches overruled the model's place
+  double context_span = 0;           // s, the context's oldest frame to its newest
   double compute_ms = 0;
 };
 

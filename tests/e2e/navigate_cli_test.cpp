@@ -135,6 +135,24 @@ TEST(NavigateCli, WritesALogWithJsonEventsAndDrawsIt) {
   EXPECT_TRUE(has(show.out, "not a run log")) << show.out;
 }
 
+TEST(PlanCli, ToImageSaysWhichNodeAPhotoShowsWithoutDriving) {
+  const auto dir = tempDir("plan_to_image");
+  fs::copy_file(scene().map / "images" / "000012.png", dir / "goal.png");
+  const std::string map = scene().map.string(), goal = (dir / "goal.png").string();
+  RunResult r = runGnm({"plan", map, "--to-image", goal, "--model", model()});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "node 12")) << r.out;
+  r = runGnm({"plan", map, "--to-image", goal, "--model", model(), "--json"});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "\"verdict\"")) << r.out;
+  EXPECT_TRUE(has(r.out, "\"node\":12")) << r.out;
+  EXPECT_EQ(runGnm({"plan", map, "--to-image", (dir / "none.png").string(), "--model", model()})
+                .exit_code,
+            2);
+  EXPECT_EQ(runGnm({"plan", map, "--to", "3", "--to-image", goal}).exit_code, 2);
+  EXPECT_EQ(runGnm({"plan", map, "--to", "3"}).exit_code, 2);  // no --from
+}
+
 TEST(NavigateCli, ImageGoalIsLocalisedInTheMap) {
   const auto dir = tempDir("navigate_image");
   fs::copy_file(scene().map / "images" / "000012.png", dir / "goal.png");

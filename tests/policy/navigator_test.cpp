@@ -82,7 +82,7 @@ TEST(Navigator, ReachesAGoalNodeAndStops) {
 
 TEST(Navigator, ReachesAGoalImage) {
   Scene s;
-  const GoalMatch m = s.nav->setGoalImage(placeImage({7, 0, 0}));
+  const GoalVouch m = s.nav->setGoalImage(placeImage({7, 0, 0}));
   EXPECT_EQ(m.node, s.ids[7]);
   EXPECT_EQ(s.nav->goal(), s.ids[7]);
   NavigationRunOptions o;
@@ -92,10 +92,11 @@ TEST(Navigator, ReachesAGoalImage) {
   EXPECT_GE(s.robot.position, 5u);
 }
 
-TEST(Navigator, ATaughtPathEndsTheRunOnlyWhereSomethingConfirmedThePlace) {
+TEST(Navigator, ATaughtPathEndsTheRunOnlyWhereTheFrameShowsTheGoal) {
   // A model blind to this camera scores every node weakly (the right one too), and these tiny
   // images give no fix and no feature match: driving the taught path to its end is dead
-  // reckoning from a guess, which must not be called arriving.
+  // reckoning from a guess, which must not be called arriving. The final approach on the goal's
+  // image cannot see it either, so the robot stops and says so.
   Scene blind;
   blind.model.inner.noise = 12.0f;  // above weak_localisation_above, under relocalise_above
   blind.nav->setGoal(blind.ids[8]);
@@ -104,10 +105,12 @@ TEST(Navigator, ATaughtPathEndsTheRunOnlyWhereSomethingConfirmedThePlace) {
   std::vector<RunLogEvent> events;
   o.on_event = [&](const RunLogEvent& e) { events.push_back(e); };
   const NavigationResult r = runNavigation(blind.robot, *blind.nav, o, nullptr);
-  EXPECT_NE(r.outcome, RunOutcome::kReached) << r.reason;
+  EXPECT_EQ(r.outcome, RunOutcome::kNotConfirmed) << r.reason;
+  EXPECT_NE(r.reason.find("did not bring the goal's image into view"), std::string::npos)
+      << r.reason;
   EXPECT_EQ(blind.robot.calls.back(), 's');
   EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const RunLogEvent& e) {
-    return e.message.find("no image has confirmed") != std::string::npos;
+    return e.message.find("near the goal by the map, not reached") != std::string::npos;
   }));
   // The same map and run with a model that places the robot confidently: reached.
   Scene sighted;
@@ -165,8 +168,8 @@ TEST(Navigator, AGoalImageOfNoMappedPlaceIsRefused) {
   try {
     s.nav->setGoalImage(placeImage({40, 40, 1}));
     FAIL() << "an absent goal was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("shows no place of the map"), std::string::npos)
+  } catch (const GoalRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("matches no place in the map"), std::string::npos)
         << e.what();
   }
   // The authors' recipe has no such check.
