@@ -31,6 +31,7 @@
 #include "mapping/recorder.h"
 #include "mapping/topomap_folder.h"
 #include "policy/gnm_model.h"
+#include "policy/view_place_check.h"
 #include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
@@ -707,8 +708,12 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
     auto opt = std::make_shared<LinkerOptions>();
     auto dry = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
+    auto model_only = std::make_shared<bool>(false);
     addMapArg(cmd, *dir);
     cmd->add_option("--model", *model_path, "Model bundle (NAME.yaml)")->required();
+    cmd->add_flag("--model-only", *model_only,
+                  "Link only under the threshold; by default a pair of traversals over it is "
+                  "linked where their images share one view (feature geometry)");
     cmd->add_option("--threshold", opt->threshold,
                     "Link a -> b when the predicted steps are below this")
         ->capture_default_str();
@@ -721,8 +726,8 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
     cmd->add_option("--batch", opt->batch, "Goal images per model call")->capture_default_str();
     cmd->add_flag("--dry-run", *dry, "Report what would be linked; change nothing");
     cmd->add_flag("--json", *json, "Print JSON");
-    cmd->callback([&ctx, dir, model_path, opt, dry, json] {
-      ctx.run = [&ctx, dir, model_path, opt, dry, json] {
+    cmd->callback([&ctx, dir, model_path, opt, dry, json, model_only] {
+      ctx.run = [&ctx, dir, model_path, opt, dry, json, model_only] {
         if (!(opt->threshold > 0)) throw InputError("--threshold: expected a number > 0 steps");
         if (opt->batch == 0) throw InputError("--batch: expected a number >= 1");
         // A dry run changes nothing, so it reads (and takes no writer lock).
@@ -736,7 +741,8 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         embeddings.preload(store.loadEmbeddings(model->name()));
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("link");
-        const LinkReport r = Linker(*model, images, *opt)
+        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : traversalCameras(store));
+        const LinkReport r = Linker(*model, images, *opt, &place)
                                  .link(map, embeddings,
                                        [&](const std::string& stage, std::size_t done,
                                            std::size_t total) { bar(done, total, stage); });
@@ -761,6 +767,7 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           j.field("embeddings_computed", static_cast<long long>(r.embeddings_computed));
           j.field("added", static_cast<long long>(r.added.size()));
           j.field("across_traversals", static_cast<long long>(across));
+          j.field("by_view", static_cast<long long>(r.by_place));
           j.key("edges").beginArray();
           for (const auto& e : r.added) {
             j.beginObject().field("from", static_cast<long long>(e.from));
@@ -771,7 +778,8 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           return 0;
         }
         ctx.out << (*dry ? "would link " : "linked ") << r.added.size() << " edges (" << across
-                << " across traversals) from " << r.candidate_pairs
+                << " across traversals, " << r.by_place
+                << " over the threshold where the images share a view) from " << r.candidate_pairs
                 << " candidate pairs: " << r.scored << " directions scored in " << r.model_calls
                 << " model calls, " << std::fixed << std::setprecision(1) << took << " s"
                 << (save ? "; saved" : "") << "\n";

@@ -24,8 +24,8 @@ struct CellHash {
 
 }  // namespace
 
-Linker::Linker(DistanceModel& model, NodeImages& images, LinkerOptions options)
-    : model_(model), images_(images), options_(options) {
+Linker::Linker(DistanceModel& model, NodeImages& images, LinkerOptions options, PlaceCheck* place)
+    : model_(model), images_(images), options_(options), place_(place) {
   if (!(options_.threshold > 0)) throw std::invalid_argument("Linker: threshold must be > 0");
   if (options_.batch == 0) throw std::invalid_argument("Linker: batch must be >= 1");
 }
@@ -93,6 +93,28 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
     if (!map.hasEdge(a, b)) goals[a].push_back(b);
     if (!map.hasEdge(b, a)) goals[b].push_back(a);
   }
+  // With a place check, a wider net across traversals, where the check goes first and the model
+  // only prices what it vouched for.
+  if (place_ && options_.place_top_k > 0) {
+    const std::set<std::pair<NodeId, NodeId>> proposed(pairs.begin(), pairs.end());
+    auto same_traversal = [&](NodeId a, NodeId b) {
+      return map.node(a).traversal == map.node(b).traversal;
+    };
+    std::set<std::pair<NodeId, NodeId>> wide;
+    for (const auto& [id, near] : embeddings.allNearest(options_.place_top_k, same_traversal))
+      for (NodeId other : near) wide.insert({std::min(id, other), std::max(id, other)});
+    for (const auto& [a, b] : wide) {
+      if (proposed.count({a, b})) continue;
+      ++report.candidate_pairs;
+      for (const auto& [from, to] : {std::make_pair(a, b), std::make_pair(b, a)}) {
+        if (map.hasEdge(from, to)) continue;
+        const MapNode& f = map.node(from);
+        const MapNode& t = map.node(to);
+        ++report.place_checked;
+        if (place_->samePlace(f, images_.get(f), t, images_.get(t))) goals[from].push_back(to);
+      }
+    }
+  }
   std::size_t total = 0;
   for (const auto& [from, list] : goals) total += list.size();
   const std::string model_name = model_.name();
@@ -111,9 +133,20 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
       for (std::size_t i = start; i < end; ++i) {
         const double dist = d[i - start];
         ++report.scored;
-        if (!(dist < options_.threshold)) continue;
+        bool by_place = false;
+        if (!(dist < options_.threshold)) {
+          const MapNode& a = map.node(from);
+          const MapNode& b = map.node(list[i]);
+          if (!place_ || !std::isfinite(dist) || a.traversal == b.traversal) continue;
+          ++report.place_checked;
+          by_place = place_->samePlace(a, images_.get(a), b, batch[i - start]);
+          if (!by_place) continue;
+        }
         MapEdge e{from, list[i], std::max(0.0, dist), EdgeKind::kLinked, model_name};
-        if (map.addEdge(e)) report.added.push_back(e);
+        if (map.addEdge(e)) {
+          report.added.push_back(e);
+          report.by_place += by_place ? 1 : 0;
+        }
       }
       if (progress) progress("scoring", report.scored, total);
     }

@@ -26,6 +26,9 @@ struct LinkerOptions {
   // chain (which already joins them) and never proposed: within a traversal, candidates are
   // revisits (loops), not the next few nodes.
   double min_revisit_seconds = 10.0;
+  // With a PlaceCheck, also each node's this many most similar nodes of other traversals: the
+  // embedding's nearest five miss much of the same place seen at another speed.
+  std::size_t place_top_k = 20;
   // The most goal images scored in one DistanceModel::distances() call.
   std::size_t batch = 32;
 };
@@ -35,7 +38,21 @@ struct LinkReport {
   std::size_t scored = 0;           // directed (from, to) distances computed
   std::size_t model_calls = 0;
   std::size_t embeddings_computed = 0;
+  std::size_t place_checked = 0;  // pairs over the threshold asked of the PlaceCheck
+  std::size_t by_place = 0;       // of the added, the ones the PlaceCheck vouched for
   std::vector<MapEdge> added;
+};
+
+// A second opinion, from something other than the model, on whether two nodes of different
+// traversals show the same place (policy's feature geometry implements it). The model's
+// distance between the same place seen on two traversals misses the threshold where nodes are
+// far apart (a fast robot's, 1-2 m) or the light differs; a pair the check vouches for is
+// linked anyway, with the model's distance as its cost.
+class PlaceCheck {
+ public:
+  virtual ~PlaceCheck() = default;
+  virtual bool samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
+                         const cv::Mat& to_image) = 0;
 };
 
 // Adds directed "linked" edges between nodes of the same or different traversals where the
@@ -50,7 +67,9 @@ class Linker {
   using Progress =
       std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
 
-  Linker(DistanceModel& model, NodeImages& images, LinkerOptions options = {});
+  // `place`: optional, not owned; consulted for pairs of different traversals over the threshold.
+  Linker(DistanceModel& model, NodeImages& images, LinkerOptions options = {},
+         PlaceCheck* place = nullptr);
   LinkReport link(TopoMap& map, NodeEmbeddings& embeddings, const Progress& progress = {});
 
   // The unordered candidate pairs (a < b) link() would consider, for inspection and tests.
@@ -60,6 +79,7 @@ class Linker {
   DistanceModel& model_;
   NodeImages& images_;
   LinkerOptions options_;
+  PlaceCheck* place_;
 };
 
 }  // namespace gnm

@@ -32,6 +32,43 @@ TEST(Linker, LinksTwoTraversalsOfTheSameCorridorBothWaysWhereClose) {
   EXPECT_LE(r.model_calls, f.map.nodeCount());  // one batched call per "from" node
 }
 
+// Says two nodes of different traversals show the same place when their images encode the
+// same grid place and heading (a test double for policy's feature geometry).
+class SamePixelPlace : public PlaceCheck {
+ public:
+  bool samePlace(const MapNode&, const cv::Mat& a, const MapNode&, const cv::Mat& b) override {
+    ++asked;
+    const Place p = placeOf(a), q = placeOf(b);
+    return p.x == q.x && p.y == q.y && p.heading == q.heading;
+  }
+  int asked = 0;
+};
+
+TEST(Linker, APlaceCheckLinksTraversalsTheModelScoresOverTheThreshold) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 8));
+  const auto b = f.addTraversal(eastward(0, 0, 8));  // the same places, another day
+  const auto c = f.addTraversal(eastward(0, 4, 8));  // a parallel corridor: never the same
+  FakeDistanceModel model;
+  model.noise = 5.0f;  // every prediction over the threshold: the model alone links nothing
+  NodeEmbeddings emb(model, f.map, f.images);
+  EXPECT_TRUE(Linker(model, f.images).link(f.map, emb).added.empty());
+  SamePixelPlace place;
+  const LinkReport r = Linker(model, f.images, LinkerOptions{}, &place).link(f.map, emb);
+  EXPECT_GT(place.asked, 0);
+  ASSERT_FALSE(r.added.empty());
+  EXPECT_EQ(r.by_place, r.added.size());
+  for (const auto& e : r.added) {
+    const Place p = placeOf(f.images.get(f.map.node(e.from)));
+    const Place q = placeOf(f.images.get(f.map.node(e.to)));
+    EXPECT_TRUE(p.x == q.x && p.y == q.y) << e.from << " -> " << e.to;
+    EXPECT_GE(e.distance, 5.0);  // the model's own distance is the edge's cost
+  }
+  EXPECT_TRUE(f.map.hasEdge(a[3], b[3]) || f.map.hasEdge(b[3], a[3]));
+  for (NodeId id : c)
+    for (const MapEdge* e : f.map.outEdges(id)) EXPECT_EQ(f.map.node(e->to).traversal, 2);
+}
+
 TEST(Linker, CrossingTraversalsAreLinkedOnlyWhereThePredictionIsShort) {
   FakeMap f;
   const auto east = f.addTraversal(eastward(0, 10, 20));

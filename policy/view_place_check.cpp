@@ -1,0 +1,52 @@
+#include "policy/view_place_check.h"
+
+#include <cmath>
+
+#include "robots/robot_catalog.h"
+
+namespace gnm {
+
+ViewLinkOptions::ViewLinkOptions() {
+  views.min_consistent = 25;
+  views.max_log_scale = 0.2;
+}
+
+ViewPlaceCheck::ViewPlaceCheck(std::map<int, CameraConfig> cameras, ViewLinkOptions options)
+    : options_(options) {
+  for (const auto& [traversal, camera] : cameras)
+    matchers_.emplace(traversal, std::make_unique<FeatureMatcher>(camera));
+  // Descriptors match whatever camera took them; the directions come with the features.
+  if (!matchers_.empty())
+    views_ = std::make_unique<ViewCheck>(*matchers_.begin()->second, options_.views);
+}
+
+const ImageFeatures* ViewPlaceCheck::features(const MapNode& node, const cv::Mat& image) {
+  if (const auto it = cache_.find(node.id); it != cache_.end()) return &it->second;
+  const auto m = matchers_.find(node.traversal);
+  if (m == matchers_.end() || image.empty()) return nullptr;
+  return &cache_.emplace(node.id, m->second->detect(image)).first->second;
+}
+
+bool ViewPlaceCheck::samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
+                               const cv::Mat& to_image) {
+  const ImageFeatures* a = features(from, from_image);
+  const ImageFeatures* b = features(to, to_image);
+  if (!a || !b || !views_) return false;
+  const ViewComparison v = views_->compare(*a, *b);
+  return v.same_place && std::abs(v.yaw) <= options_.max_turn;
+}
+
+std::map<int, CameraConfig> traversalCameras(const MapStore& store) {
+  std::map<int, CameraConfig> out;
+  const RobotCatalog catalog;
+  for (const TraversalInfo& t : store.traversals()) {
+    try {
+      out.emplace(t.id, catalog.load(t.robot).camera);
+    } catch (const std::exception&) {
+      // An imported traversal, or a robot file not on this machine: no geometry for it.
+    }
+  }
+  return out;
+}
+
+}  // namespace gnm
