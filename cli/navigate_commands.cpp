@@ -13,12 +13,14 @@
 #include <filesystem>
 #include <iomanip>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "eval/episode.h"
+#include "policy/navigator_config.h"
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/navigator_status.h"
@@ -73,10 +75,10 @@ std::string defaultLogDir(const std::string& what) {
 }
 
 struct NavigateArgs {
-  std::string map, robot, node, name, image, world, start, model, log;
+  std::string map, robot, node, name, image, world, start, model, log, navigator;
   double time_limit = 300;
-  double close_threshold = 3.0, goal_threshold = 3.0;
-  double taught_weight = 1.0;
+  // Unset: the navigator file's (or NavigatorOptions' defaults).
+  std::optional<double> close_threshold, goal_threshold, taught_weight;
   int lost_steps = 8;
   bool json = false, log_frames = false, realtime = false, allow_collisions = false;
   std::uint64_t seed = 1;
@@ -133,10 +135,10 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   const int goals = !o.node.empty() + !o.name.empty() + !o.image.empty();
   if (goals != 1) throw InputError("give exactly one goal: --node N, --name NAME or --image G.png");
   if (o.time_limit < 0) throw InputError("--time-limit: expected seconds >= 0 (0: no limit)");
-  if (!(o.close_threshold > 0) || !(o.goal_threshold > 0))
+  if (!(o.close_threshold.value_or(1) > 0) || !(o.goal_threshold.value_or(1) > 0))
     throw InputError("--close-threshold/--goal-threshold: expected a number of steps > 0");
   if (o.lost_steps < 1) throw InputError("--lost-steps: expected a number >= 1");
-  if (!(o.taught_weight >= 0 && o.taught_weight <= 1))
+  if (!(o.taught_weight.value_or(0) >= 0 && o.taught_weight.value_or(0) <= 1))
     throw InputError("--taught-weight: expected a share in [0, 1]");
   if (o.world.empty() && !o.start.empty())
     throw InputError("--start needs --sim (a real robot starts where it stands)");
@@ -147,10 +149,11 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   goal.value = !o.node.empty() ? o.node : !o.name.empty() ? o.name : o.image;
 
   const RobotConfig robot = RobotCatalog().load(o.robot);
-  NavigatorOptions nopt;
-  nopt.close_threshold = o.close_threshold;
-  nopt.goal_threshold = o.goal_threshold;
-  nopt.taught_path_weight = o.taught_weight;
+  NavigatorOptions nopt =
+      o.navigator.empty() ? NavigatorOptions{} : loadNavigatorOptions(o.navigator);
+  if (o.close_threshold) nopt.close_threshold = *o.close_threshold;
+  if (o.goal_threshold) nopt.goal_threshold = *o.goal_threshold;
+  if (o.taught_weight) nopt.taught_path_weight = *o.taught_weight;
   NavigatorSetup setup(o.map, o.model, robot, nopt);
   setup.checkGoal(goal);
 
@@ -386,16 +389,16 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
   cmd->add_flag("--realtime", o->realtime, "Pace the simulator to the wall clock");
   cmd->add_option("--time-limit", o->time_limit, "Seconds of robot time before giving up (0: none)")
       ->capture_default_str();
+  cmd->add_option("--navigator", o->navigator,
+                  "Navigator options file (gnm-navigator/1; every key and its default: "
+                  "examples/navigator/default.yaml); the three flags below override it");
   cmd->add_option("--close-threshold", o->close_threshold,
-                  "Pass a subgoal predicted nearer than this many steps")
-      ->capture_default_str();
+                  "Pass a subgoal predicted nearer than this many steps (default 3)");
   cmd->add_option("--goal-threshold", o->goal_threshold,
-                  "Reached when localised at the goal nearer than this many steps")
-      ->capture_default_str();
+                  "Near the goal (the arrival check starts) under this many steps (default 3)");
   cmd->add_option("--taught-weight", o->taught_weight,
                   "Share of the waypoints from the taught path (the map's recorded odometry, "
-                  "replayed); the rest from the GNM. 0: the GNM's waypoints alone")
-      ->capture_default_str();
+                  "replayed); the rest from the GNM. 0: the GNM's waypoints alone (default 1)");
   cmd->add_option("--lost-steps", o->lost_steps, "Steps lost before the recovery motion starts")
       ->capture_default_str();
   cmd->add_flag("--allow-collisions", o->allow_collisions,
