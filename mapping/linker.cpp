@@ -119,6 +119,11 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
   for (const auto& [from, list] : goals) total += list.size();
   const std::string model_name = model_.name();
   const int length = model_.contextLength();
+  struct Vouched {
+    MapEdge edge;
+    double score;
+  };
+  std::vector<Vouched> vouched;  // over the threshold, the PlaceCheck's yes
   for (const auto& [from, list] : goals) {
     const std::vector<cv::Mat> context = nodeContext(map, images_, from, length);
     for (std::size_t start = 0; start < list.size(); start += options_.batch) {
@@ -133,22 +138,40 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
       for (std::size_t i = start; i < end; ++i) {
         const double dist = d[i - start];
         ++report.scored;
-        bool by_place = false;
+        MapEdge e{from, list[i], std::max(0.0, dist), EdgeKind::kLinked, model_name};
         if (!(dist < options_.threshold)) {
           const MapNode& a = map.node(from);
           const MapNode& b = map.node(list[i]);
           if (!place_ || !std::isfinite(dist) || a.traversal == b.traversal) continue;
           ++report.place_checked;
-          by_place = place_->samePlace(a, images_.get(a), b, batch[i - start]);
-          if (!by_place) continue;
+          if (const auto score = place_->samePlace(a, images_.get(a), b, batch[i - start]))
+            vouched.push_back({e, *score});
+          continue;
         }
-        MapEdge e{from, list[i], std::max(0.0, dist), EdgeKind::kLinked, model_name};
-        if (map.addEdge(e)) {
-          report.added.push_back(e);
-          report.by_place += by_place ? 1 : 0;
-        }
+        if (map.addEdge(e)) report.added.push_back(e);
       }
       if (progress) progress("scoring", report.scored, total);
+    }
+  }
+  // Of the vouched, corresponding nodes only: each node's best in the other traversal, where
+  // that node's best back is it. Every node that merely sees the same place would make links
+  // up to a metre along, which the planner takes as shortcuts.
+  std::map<std::pair<NodeId, int>, std::pair<double, NodeId>> best;  // (node, traversal)
+  auto offer = [&](NodeId node, int traversal, NodeId other, double score) {
+    auto [it, fresh] = best.try_emplace({node, traversal}, score, other);
+    if (!fresh && score > it->second.first) it->second = {score, other};
+  };
+  for (const Vouched& v : vouched) {
+    offer(v.edge.from, map.node(v.edge.to).traversal, v.edge.to, v.score);
+    offer(v.edge.to, map.node(v.edge.from).traversal, v.edge.from, v.score);
+  }
+  for (const Vouched& v : vouched) {
+    const NodeId a = v.edge.from, b = v.edge.to;
+    if (best.at({a, map.node(b).traversal}).second != b) continue;
+    if (best.at({b, map.node(a).traversal}).second != a) continue;
+    if (map.addEdge(v.edge)) {
+      report.added.push_back(v.edge);
+      ++report.by_place;
     }
   }
   return report;

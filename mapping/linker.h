@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,12 +48,14 @@ struct LinkReport {
 // traversals show the same place (policy's feature geometry implements it). The model's
 // distance between the same place seen on two traversals misses the threshold where nodes are
 // far apart (a fast robot's, 1-2 m) or the light differs; a pair the check vouches for is
-// linked anyway, with the model's distance as its cost.
+// linked anyway, with the model's distance as its cost. Only corresponding nodes are: a node's
+// best match in the other traversal, where it is best the other way too.
 class PlaceCheck {
  public:
   virtual ~PlaceCheck() = default;
-  virtual bool samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
-                         const cv::Mat& to_image) = 0;
+  // How strongly the two images show one place (higher: more alike); nullopt when they do not.
+  virtual std::optional<double> samePlace(const MapNode& from, const cv::Mat& from_image,
+                                          const MapNode& to, const cv::Mat& to_image) = 0;
 };
 
 // Adds directed "linked" edges between nodes of the same or different traversals where the

@@ -27,13 +27,14 @@ const ImageFeatures* ViewPlaceCheck::features(const MapNode& node, const cv::Mat
   return &cache_.emplace(node.id, m->second->detect(image)).first->second;
 }
 
-bool ViewPlaceCheck::samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
-                               const cv::Mat& to_image) {
+std::optional<double> ViewPlaceCheck::samePlace(const MapNode& from, const cv::Mat& from_image,
+                                                const MapNode& to, const cv::Mat& to_image) {
   const ImageFeatures* a = features(from, from_image);
   const ImageFeatures* b = features(to, to_image);
-  if (!a || !b || !views_) return false;
+  if (!a || !b || !views_) return std::nullopt;
   const ViewComparison v = views_->compare(*a, *b);
-  return v.same_place && std::abs(v.yaw) <= options_.max_turn;
+  if (!v.same_place || std::abs(v.yaw) > options_.max_turn) return std::nullopt;
+  return v.consistent;
 }
 
 std::map<int, CameraConfig> traversalCameras(const MapStore& store) {

@@ -26,8 +26,9 @@ class ViewPlaceCheck : public PlaceCheck {
   // `cameras`: each traversal's camera; nodes of a traversal not listed are never vouched for.
   explicit ViewPlaceCheck(std::map<int, CameraConfig> cameras, ViewLinkOptions options = {});
 
-  bool samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
-                 const cv::Mat& to_image) override;
+  // The consistent matches' count, when the views are the same place.
+  std::optional<double> samePlace(const MapNode& from, const cv::Mat& from_image, const MapNode& to,
+                                  const cv::Mat& to_image) override;
 
  private:
   const ImageFeatures* features(const MapNode& node, const cv::Mat& image);

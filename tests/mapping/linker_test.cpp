@@ -36,10 +36,13 @@ TEST(Linker, LinksTwoTraversalsOfTheSameCorridorBothWaysWhereClose) {
 // same grid place and heading (a test double for policy's feature geometry).
 class SamePixelPlace : public PlaceCheck {
  public:
-  bool samePlace(const MapNode&, const cv::Mat& a, const MapNode&, const cv::Mat& b) override {
+  // Neighbours one grid step apart share the view too, less strongly.
+  std::optional<double> samePlace(const MapNode&, const cv::Mat& a, const MapNode&,
+                                  const cv::Mat& b) override {
     ++asked;
     const Place p = placeOf(a), q = placeOf(b);
-    return p.x == q.x && p.y == q.y && p.heading == q.heading;
+    if (p.y != q.y || p.heading != q.heading || std::abs(p.x - q.x) > 1) return std::nullopt;
+    return p.x == q.x ? 2.0 : 1.0;
   }
   int asked = 0;
 };
@@ -64,7 +67,8 @@ TEST(Linker, APlaceCheckLinksTraversalsTheModelScoresOverTheThreshold) {
     EXPECT_TRUE(p.x == q.x && p.y == q.y) << e.from << " -> " << e.to;
     EXPECT_GE(e.distance, 5.0);  // the model's own distance is the edge's cost
   }
-  EXPECT_TRUE(f.map.hasEdge(a[3], b[3]) || f.map.hasEdge(b[3], a[3]));
+  EXPECT_TRUE(f.map.hasEdge(a[3], b[3]) && f.map.hasEdge(b[3], a[3]));  // the corresponding pair
+  EXPECT_FALSE(f.map.hasEdge(a[3], b[4]));  // a neighbour sees the place too, less well
   for (NodeId id : c)
     for (const MapEdge* e : f.map.outEdges(id)) EXPECT_EQ(f.map.node(e->to).traversal, 2);
 }
