@@ -404,7 +404,9 @@ NavigatorStep Navigator::step(const Frame& frame) {
 }
 
 std::optional<PlannedPath> Navigator::planToGoal(NodeId here) {
-  if (goal_place_.size() <= 1) return planner_.plan(here, goal_);
+  // The node whose image shares the photo's view best, where a path reaches it; else the
+  // cheapest of the place's others (the photo's place seen from another traversal).
+  if (auto path = planner_.plan(here, goal_); path || goal_place_.size() <= 1) return path;
   std::optional<PlannedPath> best;
   for (NodeId end : goal_place_) {
     auto path = planner_.plan(here, end);

@@ -188,8 +188,8 @@ class Navigator {
   VelocityCommand capStep(VelocityCommand command, double max_step) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
   // Whether the current frame shows the goal's image (arrival_evidence); says why in s.arrival.
-  // The path from `here` to the goal (to the nearest node of the goal photo's place, which then
-  // becomes the goal node); nullopt when there is none.
+  // The path from `here` to the goal node, or where there is none to another node of the goal
+  // photo's place (the cheapest, which then becomes the goal node); nullopt when none has one.
   std::optional<PlannedPath> planToGoal(NodeId here);
   // The final approach's waypoints: a visual servo on the goal's image (goal_view_), turning by
   // its turn and going forward while the scene looks smaller than in the photo; empty when
