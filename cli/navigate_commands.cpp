@@ -1,8 +1,5 @@
 // gnm navigate goal: drive a robot (or the simulator) over a recorded map to a goal node, name or
 // image, with a live status line, --json events and a run log.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -17,6 +14,8 @@
 #include <sstream>
 
 #include "cli/command_context.h"
+#include "cli/demo_mission.h"
+#include "cli/self_process.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "eval/episode.h"
@@ -239,29 +238,8 @@ struct DemoArgs {
   double length = 6.0;
   double time_limit = 180;
   bool json = false;
+  bool mission = false;  // the patrol instead (cli/demo_mission.h)
 };
-
-// Runs this same gnm binary with `args` (the very code paths the commands use), output to `log`.
-void runSelf(const std::vector<std::string>& args, const fs::path& log, const std::string& what) {
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
-  std::vector<std::string> all{self};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("demo: cannot run " + self + " for " + what);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("demo: " + what + " failed (see " + log.string() + ")");
-}
 
 // Metres from the goal pose (ground truth) within which the demo counts a success.
 constexpr double kDemoSuccessRadius = 1.0;
@@ -418,12 +396,36 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
   demo_cmd->add_option("--out", d->out, "Folder for everything (new; default gnm-runs/demo-TIME)");
   demo_cmd->add_option("--model", d->model,
                        "Model bundle (default: the shipped examples/models/gnm_sim.yaml)");
-  demo_cmd->add_option("--seed", d->seed, "World and route seed")->capture_default_str();
-  demo_cmd->add_option("--length", d->length, "Route length (m)")->capture_default_str();
-  demo_cmd->add_option("--time-limit", d->time_limit, "Navigation time limit (robot seconds)")
-      ->capture_default_str();
+  auto* seed = demo_cmd->add_option("--seed", d->seed,
+                                    "World and route seed (with --mission: the simulator's seed, "
+                                    "default the mission's)");
+  seed->capture_default_str();
+  auto* length = demo_cmd->add_option("--length", d->length, "Route length (m)");
+  length->capture_default_str();
+  auto* limit = demo_cmd->add_option(
+      "--time-limit", d->time_limit,
+      "Navigation time limit (robot seconds; with --mission: every go step's, default the "
+      "mission's)");
+  limit->capture_default_str();
   demo_cmd->add_flag("--json", d->json, "JSON events on stdout");
-  demo_cmd->callback([&ctx, d] { ctx.run = [&ctx, d] { return demo(ctx, *d); }; });
+  auto* mission = demo_cmd->add_flag(
+      "--mission", d->mission,
+      "The patrol instead (examples/missions/office_patrol.yaml): its world and map built as its "
+      "header does, the mission run step by step, every go step's path in patrol.png; exit 0 "
+      "when it completed");
+  mission->excludes(length);
+  demo_cmd->callback([&ctx, d, seed, limit] {
+    ctx.run = [&ctx, d, seed, limit] {
+      if (!d->mission) return demo(ctx, *d);
+      DemoMissionArgs m;
+      m.out = d->out.empty() ? defaultLogDir("demo-mission") : d->out;
+      m.model = d->model.empty() ? shippedModel() : d->model;
+      if (seed->count()) m.seed = d->seed;
+      if (limit->count()) m.time_limit = d->time_limit;
+      m.json = d->json;
+      return demoMission(ctx, m);
+    };
+  });
 }
 
 }  // namespace gnm::cli

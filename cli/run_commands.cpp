@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli/command_context.h"
+#include "cli/run_paths.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "policy/run_log.h"
@@ -29,13 +30,6 @@ std::vector<Eigen::Vector2d> odometryPoints(const RunLogData& d) {
   if (d.steps.front().true_pose)
     align = *d.steps.front().true_pose * d.steps.front().odometry.inverse();
   for (const auto& s : d.steps) out.push_back((align * s.odometry).translation());
-  return out;
-}
-
-std::vector<Eigen::Vector2d> truePoints(const RunLogData& d) {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& s : d.steps)
-    if (s.true_pose) out.push_back(s.true_pose->translation());
   return out;
 }
 
