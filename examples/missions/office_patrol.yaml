@@ -28,8 +28,8 @@
 #   (`--append`) driven the other way; `gnm plan` says so when a return is missing.
 # - Each recording starts turned toward where the other one ends (--start's yaw: the outbound
 #   faces the way the return arrives, the return the way the outbound arrived), so at both ends
-#   the two traversals see the same place facing the same way. `gnm map link` joins nothing
-#   there with the shipped model at its default threshold (docs/BENCHMARKS.md, "The patrol"), so
+#   the two traversals see the same place facing the same way. With the shipped model `gnm map
+#   link` joins the teach-start end but not the far one (docs/BENCHMARKS.md, "The patrol"), so
 #   `add edge` joins the ends by hand: 45 (the outbound's last node) to 46 (the return's first),
 #   92 (the return's last) to 0. Named nodes survive pruning; the goal photo is a recorded frame
 #   in the room beyond the door, copied before pruning may drop its node.
