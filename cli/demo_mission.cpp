@@ -16,6 +16,7 @@
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "policy/run_log.h"
+#include "robots/robot_catalog.h"
 #include "robots/sim/top_view.h"
 #include "robots/sim/world.h"
 
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 // runs it there): the office world is the generator's seed 3 at 12 x 10 m (byte for byte
 // examples/worlds/office.ot), the outbound and the return are scripted routes recorded one frame a
 // second, and the node numbers below are those recordings' (they do not depend on the model).
+const std::string kRobot = "locobot";  // the header records with it, the mission drives it
 const std::vector<std::string> kWorld = {"--style", "office", "--seed", "3", "--size", "12x10"};
 const std::vector<std::string> kOutbound = {"--from", "2.5,5.3", "--to", "7.5,1.2"};
 const std::vector<std::string> kReturn = {"--from", "7.5,1.2", "--to", "2.45,5.6"};
@@ -74,8 +76,9 @@ void writeMission(const fs::path& to, const fs::path& out, const DemoMissionArgs
   if (!f) throw InputError(to.string() + ": cannot write the mission there");
 }
 
-// Every go attempt's true path on the world's floor plan, one colour each, with a legend.
-cv::Mat drawPatrol(const fs::path& world_file, const fs::path& runs) {
+// Every go attempt's true path on the world's floor plan, one colour each, with a legend; the
+// robot's footprint where each ended.
+cv::Mat drawPatrol(const fs::path& world_file, const fs::path& runs, double robot_radius) {
   std::vector<fs::path> logs;
   for (const auto& e : fs::directory_iterator(runs))
     if (fs::exists(e.path() / RunLog::kMetaFile)) logs.push_back(e.path());
@@ -90,10 +93,16 @@ cv::Mat drawPatrol(const fs::path& world_file, const fs::path& runs) {
     const cv::Scalar c = kPalette[i % kPalette.size()];
     const auto path = truePoints(d);
     if (path.size() > 1) view.drawPath(path, c, 2);
-    if (!path.empty()) view.drawPose(*d.steps.back().true_pose, 0.18, c);
-    legend.push_back({logs[i].filename().string() + ": " + d.meta.goal_kind + " " +
-                          d.meta.goal_value + ", " + d.meta.outcome,
-                      c});
+    const auto last = std::find_if(d.steps.rbegin(), d.steps.rend(),
+                                   [](const RunLogStep& s) { return s.true_pose.has_value(); });
+    if (last != d.steps.rend()) view.drawPose(*last->true_pose, robot_radius, c);
+    // An image goal by its file name: the full path would run off the picture.
+    const std::string goal = d.meta.goal_kind == "image"
+                                 ? fs::path(d.meta.goal_value).filename().string()
+                                 : d.meta.goal_value;
+    legend.push_back(
+        {logs[i].filename().string() + ": " + d.meta.goal_kind + " " + goal + ", " + d.meta.outcome,
+         c});
   }
   constexpr int kLine = 18;
   const cv::Mat& plan = view.image();
@@ -122,7 +131,7 @@ int demoMission(CommandContext& ctx, const DemoMissionArgs& a) {
     if (!a.json) std::fprintf(stderr, "demo: %s\n", what.c_str());
     runSelf(args, log, what);
   };
-  const std::vector<std::string> robot = {"--robot", "locobot"};
+  const std::vector<std::string> robot = {"--robot", kRobot};
   step("world: the office, generated (" + world.string() + ")",
        cat(cat({"sim", "world", "generate"}, kWorld), {"--out", world.string()}));
   for (const auto& [name, route] : {std::pair{"out", kOutbound}, std::pair{"back", kReturn}})
@@ -152,7 +161,8 @@ int demoMission(CommandContext& ctx, const DemoMissionArgs& a) {
     throw std::runtime_error("demo: the patrol exited " + std::to_string(rc) +
                              " (its mission: " + mission.string() + ")");
   const fs::path picture = out / "patrol.png";
-  if (!cv::imwrite(picture.string(), drawPatrol(world, runs)))
+  if (!cv::imwrite(picture.string(),
+                   drawPatrol(world, runs, RobotCatalog().load(kRobot).geometry.radius)))
     throw InputError(picture.string() + ": cannot write a PNG there");
   if (a.json) {
     JsonWriter j;
