@@ -12,6 +12,10 @@
 namespace gnm {
 namespace {
 
+// A view-vouched link is left out where the model links the same two traversals within this
+// many nodes along either one.
+constexpr std::size_t kModelLinkHops = 2;
+
 struct CellKey {
   long long x, y;
   bool operator==(const CellKey& o) const { return x == o.x && y == o.y; }
@@ -165,12 +169,39 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
     offer(v.edge.from, map.node(v.edge.to).traversal, v.edge.to, v.score);
     offer(v.edge.to, map.node(v.edge.from).traversal, v.edge.from, v.score);
   }
+  // And only where the model is silent: a node near which (kModelLinkHops along its traversal)
+  // the model already links the other traversal keeps the model's links alone.
+  std::map<NodeId, std::pair<int, std::size_t>> position;  // node: traversal, index along it
+  for (int t : map.traversals()) {
+    const auto order = map.traversalNodes(t);
+    for (std::size_t k = 0; k < order.size(); ++k) position[order[k]] = {t, k};
+  }
+  auto modelLinked = [&](NodeId node, int other) {
+    const auto [t, k] = position.at(node);
+    const auto order = map.traversalNodes(t);
+    const std::size_t lo = k >= kModelLinkHops ? k - kModelLinkHops : 0;
+    for (std::size_t j = lo; j < order.size() && j <= k + kModelLinkHops; ++j) {
+      auto links = [&](const std::vector<const MapEdge*>& edges, bool out) {
+        for (const MapEdge* e : edges)
+          if (e->kind == EdgeKind::kLinked && map.node(out ? e->to : e->from).traversal == other)
+            return true;
+        return false;
+      };
+      if (links(map.outEdges(order[j]), true) || links(map.inEdges(order[j]), false)) return true;
+    }
+    return false;
+  };
+  std::vector<MapEdge> chosen;
   for (const Vouched& v : vouched) {
     const NodeId a = v.edge.from, b = v.edge.to;
     if (best.at({a, map.node(b).traversal}).second != b) continue;
     if (best.at({b, map.node(a).traversal}).second != a) continue;
-    if (map.addEdge(v.edge)) {
-      report.added.push_back(v.edge);
+    if (modelLinked(a, map.node(b).traversal) || modelLinked(b, map.node(a).traversal)) continue;
+    chosen.push_back(v.edge);
+  }
+  for (const MapEdge& e : chosen) {
+    if (map.addEdge(e)) {
+      report.added.push_back(e);
       ++report.by_place;
     }
   }

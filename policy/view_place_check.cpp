@@ -8,7 +8,7 @@ namespace gnm {
 
 ViewLinkOptions::ViewLinkOptions() {
   views.min_consistent = 25;
-  views.max_log_scale = 0.2;
+  views.max_log_scale = 0.1;
 }
 
 ViewPlaceCheck::ViewPlaceCheck(std::map<int, CameraConfig> cameras, ViewLinkOptions options)

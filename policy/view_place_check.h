@@ -10,12 +10,12 @@
 namespace gnm {
 
 // The geometry a link must pass: stricter than a goal photo's (a wrong link sends every plan
-// through it), and nearly the same heading, since the navigator continues its taught path
-// across a link as if both nodes were one pose.
+// through it), nearly the same heading and the same apparent size (within 10%), since the
+// navigator continues its taught path across a link as if both nodes were one pose.
 struct ViewLinkOptions {
   ViewLinkOptions();
   ViewCheckOptions views;
-  double max_turn = 0.26;  // rad (15 degrees)
+  double max_turn = 0.09;  // rad (5 degrees)
 };
 
 // PlaceCheck by ViewCheck: two nodes of different traversals show the same place when their
