@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -124,7 +125,10 @@ GoalVouch GoalVoucher::vouch(const cv::Mat& goal) {
                       ? GoalVouch::Verdict::kAbsent
                       : unverified;
     if (out.verdict == GoalVouch::Verdict::kAbsent) out.node = -1;
-    if (out.node >= 0) out.place = {out.node};
+    if (out.node >= 0) {
+      out.place = {out.node};
+      out.place_turns = {std::numeric_limits<double>::quiet_NaN()};
+    }
     return out;
   };
   if (!options_.check_views) return byModel(GoalVouch::Verdict::kModelOnly);
@@ -168,9 +172,15 @@ GoalVouch GoalVoucher::vouch(const cv::Mat& goal) {
   out.verdict = GoalVouch::Verdict::kVouched;
   out.node = best.node;
   out.distance = best.distance;
-  out.place.push_back(best.node);
+  // The views compared the photo (current) with the node (target): the turn that faces the
+  // node's heading from the photo's, so the photo's from the node's is its negative.
+  out.place = {best.node};
+  out.place_turns = {-best.view.yaw};
   for (const GoalCandidate& c : verified)
-    if (c.node != best.node && samePlace(best.node, c.node)) out.place.push_back(c.node);
+    if (c.node != best.node && samePlace(best.node, c.node)) {
+      out.place.push_back(c.node);
+      out.place_turns.push_back(-c.view.yaw);
+    }
   out.candidates.push_back(best);
   for (GoalCandidate c : verified) {
     if (c.node == best.node) continue;

@@ -50,6 +50,9 @@ struct GoalVouch {
   // Every node of the goal's place whose image shares the photo's view (node first; only
   // node when the model alone placed it): any of them will do as the end of a path.
   std::vector<NodeId> place;
+  // For each of `place`, the turn (rad, + left) from the node's heading to the photo's; NaN
+  // where no view was compared.
+  std::vector<double> place_turns;
   // The model's best node and the verified ones, best first (the rival place's best included).
   std::vector<GoalCandidate> candidates;
   bool accepted() const { return verdict == Verdict::kVouched || verdict == Verdict::kModelOnly; }

@@ -33,6 +33,9 @@ constexpr double kFinalApproach = 0.6;  // m
 // the visual bearing, approach instead); it turns in place until the turn is under kAligned,
 // then goes forward while the scene looks smaller than in the photo (the photo is ahead).
 constexpr int kServoMatches = 12;
+// Fewer consistent matches than this and the view's turn is noise: the servo turns instead by
+// the turn the goal photo was taken at from its node's heading (measured when it was vouched).
+constexpr int kServoConsistent = 8;
 constexpr double kAligned = 10.0 * std::numbers::pi / 180.0;
 constexpr std::size_t kServoWaypoints = 5;
 
@@ -79,6 +82,7 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
       views_(bearing_.matcher(), options.views),
+      arrival_views_(bearing_.matcher(), options.arrival_views),
       voucher_(map, images, model, localizer_, views_, options.goal_vouch),
       parallax_(bearing_.matcher()),
       tracker_(map, robot, options.taught),
@@ -100,6 +104,7 @@ void Navigator::setGoal(NodeId goal) {
   goal_image_.release();
   goal_features_.reset();
   goal_place_.clear();
+  goal_place_turns_.clear();
   goal_view_.reset();
   setPath({});
 }
@@ -169,6 +174,7 @@ GoalVouch Navigator::setGoalImage(const cv::Mat& image) {
   setGoal(vouch.node);
   goal_image_ = image;
   goal_place_ = vouch.place;
+  goal_place_turns_ = vouch.place_turns;
   return vouch;
 }
 
@@ -183,6 +189,7 @@ void Navigator::reset() {
   fixed_this_run_ = false;
   driven_this_run_ = 0;
   approach_start_.reset();
+  approach_start_yaw_ = 0;
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -355,13 +362,13 @@ NavigatorStep Navigator::step(const Frame& frame) {
   std::vector<NormalisedWaypoint> servo;
   if (approaching) {
     s.unconfirmed_end = true;
-    if (!approach_start_) approach_start_ = driven_this_run_;
-    servo = servoWaypoints();
-    // Facing the photo's way with the scene as big as in it or bigger, and still not the same
-    // view: the photo is not ahead, and going on only drives away from the map.
-    const bool nothing_ahead = goal_view_ && goal_view_->matches >= kServoMatches &&
-                               std::abs(goal_view_->yaw) < kAligned && goal_view_->scale >= 1.0;
-    if (nothing_ahead || driven_this_run_ - *approach_start_ > kFinalApproach) {
+    if (!approach_start_) {
+      approach_start_ = driven_this_run_;
+      approach_start_yaw_ = frame.odometry.yaw();
+    }
+    bool nothing_to_try = false;
+    servo = servoWaypoints(frame.odometry.yaw() - approach_start_yaw_, nothing_to_try);
+    if (nothing_to_try || driven_this_run_ - *approach_start_ > kFinalApproach) {
       s.approach_failed = true;
       return s;
     }
@@ -419,12 +426,35 @@ std::optional<PlannedPath> Navigator::planToGoal(NodeId here) {
   return best;
 }
 
-std::vector<NormalisedWaypoint> Navigator::servoWaypoints() const {
-  if (!goal_view_ || goal_view_->matches < kServoMatches) return {};
-  const double yaw = goal_view_->yaw;
-  // Forward one waypoint unit over the arc while aligned and the photo is ahead; a few
-  // centimetres otherwise, which the controller turns to face.
-  const double reach = std::abs(yaw) < kAligned && goal_view_->scale < 1.0 ? 1.0 : 0.05;
+std::vector<NormalisedWaypoint> Navigator::servoWaypoints(double turned,
+                                                          bool& nothing_to_try) const {
+  nothing_to_try = false;
+  double yaw = 0, reach = 0.05;
+  if (goal_view_ && goal_view_->consistent >= kServoConsistent) {
+    // Forward one waypoint unit over the arc while aligned and the photo is ahead; a few
+    // centimetres otherwise, which the controller turns to face. Aligned with the scene as big
+    // as in the photo or bigger, and still not the same view: the photo is not ahead.
+    yaw = goal_view_->yaw;
+    const bool aligned = std::abs(yaw) < kAligned;
+    if (aligned && goal_view_->scale >= 1.0) nothing_to_try = true;
+    if (aligned && goal_view_->scale < 1.0) reach = 1.0;
+  } else {
+    // Too few matches agree to steer by: face the way the photo was taken from its node, by
+    // odometry since the approach began, then give up.
+    const auto it = std::find(goal_place_.begin(), goal_place_.end(), goal_);
+    const double expected =
+        it == goal_place_.end() ? std::nan("") : goal_place_turns_[it - goal_place_.begin()];
+    if (!std::isfinite(expected)) {
+      if (!goal_view_ || goal_view_->matches < kServoMatches) return {};  // the GNM's waypoints
+      nothing_to_try = true;
+      return {};
+    }
+    yaw = std::remainder(expected - turned, 2 * std::numbers::pi);
+    if (std::abs(yaw) < kAligned) {
+      nothing_to_try = true;
+      return {};
+    }
+  }
   std::vector<NormalisedWaypoint> out;
   for (std::size_t k = 1; k <= kServoWaypoints; ++k) {
     const double share = static_cast<double>(k) / kServoWaypoints;
@@ -491,7 +521,7 @@ bool Navigator::confirmArrival(const std::vector<cv::Mat>& context, NavigatorSte
   const cv::Mat goal = goal_image_.empty() ? images_.get(map_.node(goal_)) : goal_image_;
   if (!goal_features_) goal_features_ = views_.matcher().detect(goal);
   const ViewComparison view =
-      views_.compare(views_.matcher().detect(context.back()), *goal_features_);
+      arrival_views_.compare(views_.matcher().detect(context.back()), *goal_features_);
   goal_view_ = view;
   if (view.same_place) {
     s.arrival = "the frame shows the goal's image: " + view.str();

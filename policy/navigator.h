@@ -38,9 +38,16 @@ struct NavigatorOptions {
   double goal_threshold = 3.0;
   // Where a goal photo was taken in the map, and whether it is there at all (GoalVoucher).
   GoalVouchOptions goal_vouch;
-  // Feature geometry between two views (ViewCheck): the goal photo against node images, and the
-  // current frame against the goal's image on arrival.
+  // Feature geometry between two views (ViewCheck): the goal photo against node images.
   ViewCheckOptions views;
+  // The same for the current frame against the goal's image on arrival: a tighter scale, since
+  // a photo is placed at the node whose view it shares, but reached only where it was taken
+  // (log scale 0.15: about 0.5 m of scenery 3 m away).
+  ViewCheckOptions arrival_views = tighterScale(views, 0.15);
+  static ViewCheckOptions tighterScale(ViewCheckOptions o, double max_log_scale) {
+    o.max_log_scale = max_log_scale;
+    return o;
+  }
   // "Reached" needs evidence from the current frame against the goal's image (the photo, or
   // the goal node's image): the same view by ViewCheck, or, where either image has too little
   // texture to judge, the model's distance under goal_threshold. Being localised at the goal
@@ -194,7 +201,9 @@ class Navigator {
   // The final approach's waypoints: a visual servo on the goal's image (goal_view_), turning by
   // its turn and going forward while the scene looks smaller than in the photo; empty when
   // the view gives nothing to servo on.
-  std::vector<NormalisedWaypoint> servoWaypoints() const;
+  // `turned`: rad the robot has turned by odometry since the approach began; `nothing_to_try`
+  // is set when neither the view nor the photo's turn leaves anything to do.
+  std::vector<NormalisedWaypoint> servoWaypoints(double turned, bool& nothing_to_try) const;
   // `model_distance`: the model's steps from the context to the goal's image, when known.
   bool confirmArrival(const std::vector<cv::Mat>& context, NavigatorStep& s,
                       std::optional<double> model_distance);
@@ -211,6 +220,7 @@ class Navigator {
   Localizer localizer_;
   VisualBearing bearing_;
   ViewCheck views_;
+  ViewCheck arrival_views_;
   GoalVoucher voucher_;
   ParallaxPose parallax_;
   TaughtPathTracker tracker_;
@@ -221,6 +231,7 @@ class Navigator {
   cv::Mat goal_image_;
   // The nodes of the goal photo's place: a path may end at any, the cheapest is taken.
   std::vector<NodeId> goal_place_;
+  std::vector<double> goal_place_turns_;  // rad, from each place node's heading to the photo's
   // The current frame against the goal's image at the last arrival check.
   std::optional<ViewComparison> goal_view_;
   std::optional<ImageFeatures> goal_features_;  // of the goal's image, detected once per goal
@@ -243,6 +254,7 @@ class Navigator {
   double driven_this_run_ = 0;
   // driven_this_run_ when the final approach began (near the goal, its image not in view).
   std::optional<double> approach_start_;
+  double approach_start_yaw_ = 0;  // odometry yaw then
 };
 
 }  // namespace gnm

@@ -60,6 +60,7 @@ void readViews(const ConfigNode& n, ViewCheckOptions& o) {
 NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
   root.allowOnly({"format",
                   "recipe",
+                  "arrival_views",
                   "localizer",
                   "goal",
                   "views",
@@ -85,6 +86,7 @@ NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
   if (const auto n = root.optionalChild("localizer")) readLocalizer(*n, o.localizer);
   if (const auto n = root.optionalChild("goal")) readGoal(*n, o.goal_vouch);
   if (const auto n = root.optionalChild("views")) readViews(*n, o.views);
+  if (const auto n = root.optionalChild("arrival_views")) readViews(*n, o.arrival_views);
   o.close_threshold = root.numberOr("close_threshold", o.close_threshold, kSteps);
   o.goal_threshold = root.numberOr("goal_threshold", o.goal_threshold, kSteps);
   o.arrival_evidence = root.booleanOr("arrival_evidence", o.arrival_evidence);

@@ -43,3 +43,11 @@ views:                        # whether two views are the same place (policy/vie
   log_scale_tolerance: 0.15
   max_log_scale: 0.3
   min_elevation: 0.05         # rad
+arrival_views:                # the current frame against the goal's image: reached
+  min_features: 40
+  min_consistent: 15
+  min_scaled: 5
+  azimuth_tolerance: 0.07
+  log_scale_tolerance: 0.15
+  max_log_scale: 0.15         # tighter: reached only where the photo was taken
+  min_elevation: 0.05

@@ -36,6 +36,8 @@ TEST(NavigatorConfig, TheShippedDefaultsFileIsTheDefaults) {
   EXPECT_EQ(file.goal_vouch.unverified_below, code.goal_vouch.unverified_below);
   EXPECT_EQ(file.views.min_consistent, code.views.min_consistent);
   EXPECT_EQ(file.views.max_log_scale, code.views.max_log_scale);
+  EXPECT_EQ(file.arrival_views.max_log_scale, code.arrival_views.max_log_scale);
+  EXPECT_EQ(file.arrival_views.min_consistent, code.arrival_views.min_consistent);
 }
 
 TEST(NavigatorConfig, KeysOverrideTheRecipeTheyStartFrom) {
