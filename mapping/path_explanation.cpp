@@ -59,8 +59,8 @@ std::string explainNoPath(const TopoMap& map, NodeId from, NodeId to) {
            ", and its edges point the way it was driven; " + fix;
   std::string list;
   for (int t : traversals) list += (list.empty() ? "" : ", ") + traversalText(map, t);
-  return s + ": edges point the way each traversal was driven, and none of the map's traversals " +
-         list + " leads from one to the other; " + fix;
+  return s + ": edges point the way each traversal was driven, and none of the map's traversals (" +
+         list + ") leads from one to the other; " + fix;
 }
 
 }  // namespace gnm

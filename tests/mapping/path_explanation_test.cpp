@@ -73,8 +73,8 @@ TEST(ExplainNoPath, LinkedTraversalsAllDrivenOneWayNameEveryTraversal) {
   ASSERT_FALSE(Planner(m).plan(9, 0));
   const std::string s = explainNoPath(m, 9, 0);
   EXPECT_TRUE(has(s,
-                  "none of the map's traversals traversal 0 (node 0 to node 4), traversal 1 "
-                  "(node 5 to node 9) leads from one to the other"))
+                  "none of the map's traversals (traversal 0 (node 0 to node 4), traversal 1 "
+                  "(node 5 to node 9)) leads from one to the other"))
       << s;
   EXPECT_TRUE(has(s, "`gnm map record --append`, driving from node 9's place to node 0's")) << s;
   EXPECT_THROW(explainNoPath(m, 9, 42), InputError);
