@@ -8,6 +8,9 @@ namespace gnm {
 namespace {
 constexpr double kMinSegment = 1e-3;  // m: shorter segments carry no direction
 constexpr long kSearchBehind = 5;     // nodes around the estimate searched when projecting
+// A part of the path that runs more than this far from the way the robot faces is not where it
+// is (rad): after an in-place turn the path passes the same point again, facing elsewhere.
+constexpr double kMaxProjectionTurn = 1.5707963267948966;
 constexpr long kSearchAhead = 8;
 constexpr double kMinLocalisationSd = 0.05;  // m
 constexpr double kStartLateralSd = 0.1;      // m: where the localiser first puts the robot
@@ -120,21 +123,29 @@ double TaughtPathTracker::project(std::size_t near) const {
   const long lo = std::max(1L, static_cast<long>(near) - kSearchBehind);
   const long hi = std::min(n - 1, static_cast<long>(near) + kSearchAhead);
   const Eigen::Vector2d p = pose_->translation();
-  double best_arc = arc_[near];
-  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_arc = arc_[near], facing_arc = arc_[near];
+  double best_d2 = std::numeric_limits<double>::infinity(), facing_d2 = best_d2;
   for (long k = lo; k <= hi; ++k) {
     const Eigen::Vector2d a = nodes_[k - 1].translation(), b = nodes_[k].translation();
     const Eigen::Vector2d ab = b - a;
     const double len2 = ab.squaredNorm();
-    const double u =
-        len2 > kMinSegment * kMinSegment ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const bool directed = len2 > kMinSegment * kMinSegment;
+    const double u = directed ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     const double d2 = (a + u * ab - p).squaredNorm();
+    const double arc = arc_[k - 1] + u * (arc_[k] - arc_[k - 1]);
+    // A segment runs the way it points; a turn in place the way its start node faces.
+    const double heading = directed ? std::atan2(ab.y(), ab.x()) : nodes_[k - 1].yaw();
+    if (std::abs(wrapAngle(heading - pose_->yaw())) <= kMaxProjectionTurn && d2 < facing_d2) {
+      facing_d2 = d2;
+      facing_arc = arc;
+    }
     if (d2 < best_d2) {
       best_d2 = d2;
-      best_arc = arc_[k - 1] + u * (arc_[k] - arc_[k - 1]);
+      best_arc = arc;
     }
   }
-  return best_arc;
+  // The nearest part facing the robot's way; the nearest of all where none does.
+  return std::isfinite(facing_d2) ? facing_arc : best_arc;
 }
 
 Pose2 TaughtPathTracker::poseAt(double arc) const {

@@ -293,6 +293,44 @@ TEST(TaughtPath, RefusesPathsItCannotReplay) {
   EXPECT_FALSE(b.available());
 }
 
+// A teach that starts by turning in place: the robot localised at its start (the path's first
+// node, with a traversal before it, so "halfway back" lies behind the turn) is on the turn,
+// not on the drive after it that passes near the same point facing the other way.
+TEST(TaughtPath, ATurnInPlaceAtTheStartIsDrivenNotSkipped) {
+  TopoMap map;
+  auto add = [&](NodeId id, int traversal, double time, const Pose2& odometry) {
+    MapNode n;
+    n.id = id;
+    n.image = "images/" + std::to_string(id) + ".png";
+    n.time = time;
+    n.traversal = traversal;
+    n.odometry = odometry;
+    map.addNode(n);
+  };
+  // Traversal 0: the return, ending at the start facing +x (its last two nodes 0.26 m apart).
+  add(100, 0, 0, Pose2(-0.26, 0, 0));
+  add(101, 0, 1, Pose2(0, 0, 0));
+  // Traversal 1: turns in place from 0 to 134 degrees at the origin, then drives that way.
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (int k = 0; k < 6; ++k) add(k, 1, k, Pose2(0, 0, 22.4 * k * kDeg));
+  for (int k = 6; k < 12; ++k)
+    add(k, 1, k, Pose2(0.2 * (k - 5) * std::cos(134 * kDeg), 0.2 * (k - 5) * std::sin(134 * kDeg),
+                       134 * kDeg));
+  map.addEdge({101, 0, 0.0, EdgeKind::kManual, ""});
+  TaughtPathTracker tracker(map, robot());
+  std::vector<NodeId> path{101};
+  for (NodeId k = 0; k < 12; ++k) path.push_back(k);
+  tracker.setPath(path);
+  ASSERT_TRUE(tracker.available());
+  const auto reference = tracker.predict(0, Pose2());
+  ASSERT_TRUE(reference.has_value());
+  EXPECT_LT(*reference, 7u);  // a node of the turn (path index 0-6), not of the drive after it
+  const auto step = tracker.propose(5);
+  ASSERT_TRUE(step.has_value());
+  // The whole drive is still ahead (the turn has no length): nothing of it was skipped.
+  EXPECT_NEAR(step->remaining, 6 * 0.2, 1e-6);
+}
+
 TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
   TopoMap map = straightMap(3, 0);
   // A second traversal whose odometry has another origin, linked at its first node.
