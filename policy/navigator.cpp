@@ -190,6 +190,7 @@ void Navigator::reset() {
   driven_this_run_ = 0;
   approach_start_.reset();
   approach_start_yaw_ = 0;
+  looked_at_start_ = false;
 }
 
 void Navigator::checkPrediction(const GnmPrediction& p) {
@@ -226,6 +227,26 @@ NavigatorStep Navigator::step(const Frame& frame) {
   images.reserve(context->size());
   for (const Frame& f : *context) images.push_back(f.image);
 
+  // A run may start at its goal (a mission's second visit): the first step looks for it in the
+  // frame before anything else, wherever the localiser puts the robot.
+  if (!looked_at_start_) {
+    looked_at_start_ = true;
+    NavigatorStep probe;
+    if (options_.arrival_evidence && confirmArrival(images, probe, std::nullopt) && goal_view_ &&
+        goal_view_->same_place) {
+      s.reached = true;
+      s.subgoal = goal_;
+      s.arrival = "at the start: " + probe.arrival;
+      return s;
+    }
+    // Where the run starts, the map has not said: the frame placed like a goal photo (one place
+    // of the map shares its view) seeds the localiser, which otherwise takes the model's best of
+    // a static context and picks look-alikes metres away.
+    if (options_.goal_vouch.check_views && !localizer_.estimate()) {
+      const GoalVouch start = voucher_.vouch(images.back());
+      if (start.verdict == GoalVouch::Verdict::kVouched) localizer_.setEstimate(start.node);
+    }
+  }
   s.localization = localizer_.update(images);
   s.verified = verifyPlace(images.back(), s.localization);
   s.gated = gate(s.localization);

@@ -255,6 +255,7 @@ class Navigator {
   // driven_this_run_ when the final approach began (near the goal, its image not in view).
   std::optional<double> approach_start_;
   double approach_start_yaw_ = 0;  // odometry yaw then
+  bool looked_at_start_ = false;   // the first step's look for the goal in the frame was made
 };
 
 }  // namespace gnm
