@@ -91,6 +91,11 @@ double GoalVoucher::modelDistance(NodeId node, const cv::Mat& goal) {
   return d[0];
 }
 
+const ImageFeatures& GoalVoucher::nodeFeatures(const MapNode& node) {
+  if (const auto it = features_.find(node.id); it != features_.end()) return it->second;
+  return features_.emplace(node.id, views_.matcher().detect(images_.get(node))).first->second;
+}
+
 bool GoalVoucher::samePlace(NodeId a, NodeId b) const {
   std::set<NodeId> seen{a};
   std::deque<std::pair<NodeId, int>> frontier{{a, 0}};
@@ -115,8 +120,7 @@ GoalVouch GoalVoucher::vouch(const cv::Mat& goal) {
   GoalCandidate model_best{match.node, match.distance, {}};
   const ImageFeatures goal_features = views_.matcher().detect(goal);
   if (options_.check_views && match.node >= 0)
-    model_best.view =
-        views_.compare(goal_features, views_.matcher().detect(images_.get(map_.node(match.node))));
+    model_best.view = views_.compare(goal_features, nodeFeatures(map_.node(match.node)));
   out.candidates.push_back(model_best);
   auto byModel = [&](GoalVouch::Verdict unverified) {
     out.node = match.node;
@@ -135,8 +139,7 @@ GoalVouch GoalVoucher::vouch(const cv::Mat& goal) {
 
   std::vector<GoalCandidate> verified;
   for (const auto& [id, node] : map_.nodes()) {
-    GoalCandidate c{id, 0.0,
-                    views_.compare(goal_features, views_.matcher().detect(images_.get(node)))};
+    GoalCandidate c{id, 0.0, views_.compare(goal_features, nodeFeatures(node))};
     if (c.view.same_place) verified.push_back(c);
   }
   std::sort(verified.begin(), verified.end(), [](const GoalCandidate& a, const GoalCandidate& b) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -76,6 +77,8 @@ class GoalVoucher {
  private:
   bool samePlace(NodeId a, NodeId b) const;
   double modelDistance(NodeId node, const cv::Mat& goal);
+  // A node image's features, detected once (a map's images do not change while it is used).
+  const ImageFeatures& nodeFeatures(const MapNode& node);
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -83,6 +86,7 @@ class GoalVoucher {
   Localizer& localizer_;
   const ViewCheck& views_;
   GoalVouchOptions options_;
+  std::map<NodeId, ImageFeatures> features_;
 };
 
 }  // namespace gnm
