@@ -28,8 +28,15 @@ fi
 
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
-cmake -S fuzz -B "$out" "${generator[@]}" -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
-cmake --build "$out" -j "${GNM_JOBS:-$(nproc)}" >/dev/null
+mkdir -p "$out"
+# Quiet when it builds; the build's own output (the failing command, the compiler's error) when
+# it does not.
+if ! { cmake -S fuzz -B "$out" "${generator[@]}" -DCMAKE_CXX_COMPILER="$cxx" &&
+  cmake --build "$out" -j "${GNM_JOBS:-$(nproc)}"; } >"$out/build.log" 2>&1; then
+  tail -n 40 "$out/build.log"
+  echo "fuzz: the fuzz targets do not build (whole log: $out/build.log)"
+  exit 1
+fi
 
 # Seeds: the shipped files each parser reads, so the fuzzer starts from valid inputs.
 seeds="$out/seeds"
