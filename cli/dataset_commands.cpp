@@ -60,6 +60,18 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
   collect->add_flag("--second-view", o->second_view,
                     "Also render every frame from a second mount, drawn the same way, into "
                     "<trajectory>/view/ (cross-mount pairs for the distance model)");
+  collect
+      ->add_option("--recovery", o->recovery,
+                   "Recovery branches per drive: trajectories that start turned (up to 90 deg), "
+                   "shifted (up to 1 m), stopped or slowed off the route, context rendered along "
+                   "the motion that led there, then an expert drives back onto the route")
+      ->capture_default_str();
+  collect->add_option("--recovery-weight", o->recovery_weight,
+                      "Sampling weight of the <robot>_recovery datasets in data_config.yaml")
+      ->capture_default_str();
+  collect->add_option("--dataset-suffix", o->dataset_suffix,
+                      "Appended to each dataset's name in data_config.yaml (e.g. _recovery), so "
+                      "that collections of the same robots train side by side");
   collect->add_flag("--json", *json, "Print the summary as JSON");
   collect->callback([&ctx, o, robots, json, mount_jitter] {
     if (!mount_jitter->empty()) {
@@ -92,6 +104,7 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
         JsonWriter j;
         j.beginObject().field("out", o->out).field("trajectories", s.trajectories);
         j.field("resumed", s.resumed).field("dropped", s.dropped).field("frames", s.frames);
+        j.field("recovery", s.recovery);
         j.key("dropped_because").beginObject();
         for (const auto& [why, n] : s.dropped_because) j.field(why, n);
         j.endObject();
@@ -104,7 +117,8 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
         ctx.out << j.str() << "\n";
       } else {
         ctx.out << "wrote " << o->out << ": " << s.trajectories << " trajectories (" << s.resumed
-                << " from an earlier run, " << s.dropped << " dropped as too short), " << s.frames
+                << " from an earlier run, " << s.recovery << " recovery branches, " << s.dropped
+                << " dropped as too short), " << s.frames
                 << " frames in " << std::fixed << std::setprecision(0) << secs << " s\n";
         if (!s.dropped_because.empty()) {
           ctx.out << "dropped drives ended by:";

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "robots/dataset/numpy_pickle.h"
+#include "robots/dataset/perturbed_states.h"
 #include "robots/sim/renderer.h"
 #include "robots/sim/route_planner.h"
 #include "robots/sim/sim_robot.h"
@@ -60,7 +61,8 @@ struct Job {
   int index;
   bool test;
   std::string name;
-  std::uint64_t seed;
+  std::uint64_t seed;  // the drive's (a recovery branch replans its drive's route from it)
+  int branch = -1;     // -1: the drive itself; j >= 0: its recovery branch j
 };
 
 struct TrajectoryResult {
@@ -68,7 +70,74 @@ struct TrajectoryResult {
   double length = 0;  // metres between consecutive samples, summed
   std::string ended = "no route";  // why the drive ended
   CameraConfig camera, view_camera;  // the mounts the frames (and view/) were rendered from
+  std::string perturbation;          // recovery branches: the state it started in
 };
+
+// Where a recovery branch starts: the poses of its context before the state (oldest first),
+// the state, and what was done to reach it.
+struct RecoveryStart {
+  std::vector<Pose2> lead_in;
+  Pose2 state;
+  double arc_length = 0;  // where on the route it branched off
+  std::string perturbation;
+};
+
+constexpr const char* kRecoveryName = "_recovery";  // appended to a robot's name: its branches
+constexpr int kRecoveryContextFrames = 6;  // the current frame and the training's 5 of context
+constexpr int kRecoveryDraws = 12;         // perturbations tried per branch before giving up
+
+// Draws branch j of `branches` along a route: a place in the j-th equal stretch of the route,
+// and a state off it there whose whole context keeps the robot's disc clear of obstacles.
+std::optional<RecoveryStart> drawRecoveryStart(const RouteCurve& route, double step, int j,
+                                               int branches, const sim::OccupancyMap& map,
+                                               double radius, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto sign = [&] { return unit(rng) < 0.5 ? -1.0 : 1.0; };
+  const double ahead = 2.0;  // m of route left after the state, at least
+  for (int draw = 0; draw < kRecoveryDraws; ++draw) {
+    // Slowed robots saw their past at a shorter step.
+    const double kind = unit(rng);
+    const bool stopped = kind >= 0.6 && kind < 0.8, slowed = kind >= 0.8;
+    const double past_step = slowed ? step * (0.15 + 0.35 * unit(rng)) : step;
+    const double before = (kRecoveryContextFrames - 1) * past_step;
+    const double span = route.length() - before - ahead;
+    if (span <= 0) return std::nullopt;
+    const double s = before + span * (j + unit(rng)) / branches;
+    std::vector<Pose2> past;
+    for (int k = kRecoveryContextFrames - 1; k >= 0; --k)
+      past.push_back(route.poseAt(s - k * past_step));
+    double lateral = 0, heading_deg = 0;
+    char what[96];
+    if (kind < 0.35) {
+      heading_deg = sign() * (15 + (kRecoveryMaxHeadingDeg - 15) * unit(rng));
+      std::snprintf(what, sizeof what, "heading %+.0f deg", heading_deg);
+    } else if (kind < 0.6) {
+      lateral = sign() * (0.2 + (kRecoveryMaxLateral - 0.2) * unit(rng));
+      heading_deg = 15 * (2 * unit(rng) - 1);
+      std::snprintf(what, sizeof what, "lateral %+.2f m, heading %+.0f deg", lateral, heading_deg);
+    } else if (stopped) {
+      heading_deg = kRecoveryMaxHeadingDeg * (2 * unit(rng) - 1);
+      std::snprintf(what, sizeof what, "stopped, heading %+.0f deg", heading_deg);
+    } else {
+      heading_deg = 45 * (2 * unit(rng) - 1);
+      std::snprintf(what, sizeof what, "slowed to %.2f, heading %+.0f deg", past_step / step,
+                    heading_deg);
+    }
+    const Pose2 offset = Pose2(0, lateral, 0) * Pose2(0, 0, heading_deg * M_PI / 180.0);
+    std::vector<Pose2> context = perturbedContext(past, offset, stopped);
+    bool free = true;
+    for (const Pose2& q : context) free = free && map.discFree(q.x(), q.y(), radius);
+    if (!free) continue;
+    RecoveryStart start;
+    start.state = context.back();
+    context.pop_back();
+    start.lead_in = std::move(context);
+    start.arc_length = s;
+    start.perturbation = what;
+    return start;
+  }
+  return std::nullopt;
+}
 
 bool jittersMount(const CollectOptions& o) {
   return o.mount_height_jitter > 0 || o.mount_pitch_jitter_deg > 0 || o.mount_yaw_jitter_deg > 0;
@@ -183,6 +252,25 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   Eigen::Vector2d d = route->waypoints[1] - route->waypoints[0];
   sim_options.start = Pose2(route->waypoints[0].x(), route->waypoints[0].y(), std::atan2(d.y(), d.x()));
   sim_options.seed = job.seed;
+  double max_seconds = o.max_seconds;
+  std::optional<RecoveryStart> recovery;
+  if (job.branch >= 0) {
+    // The branch's own stream, so that the drive and each branch stay as they are when the
+    // number of branches changes.
+    std::mt19937_64 branch_rng(mix(job.seed, 0x7265636fULL + job.branch));
+    const RouteCurve curve(route->waypoints);
+    recovery = drawRecoveryStart(curve, speed / robot.frame_rate, job.branch, o.recovery,
+                                 planner.map(), robot.geometry.radius, branch_rng);
+    if (!recovery) {
+      TrajectoryResult none;
+      none.ended = "no free perturbed state";
+      return none;
+    }
+    path.waypoints = curve.from(recovery->arc_length);
+    sim_options.start = recovery->state;
+    sim_options.seed = mix(job.seed, job.branch);
+    max_seconds = kRecoverySeconds;
+  }
   sim_options.realtime = false;
   sim_options.render.threads = 2;
   sim::SimRobot sim(robot, sim_options);
@@ -194,7 +282,8 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   }
   sim.start();
   PathTeleop teleop(path, robot, [&sim] { return sim.truePose(); });
-  const double noise_level = o.steer_noise * unit(rng) * robot.max_w;
+  // The expert of a recovery branch does not wander: its labels are the way back.
+  const double noise_level = recovery ? 0.0 : o.steer_noise * unit(rng) * robot.max_w;
   std::normal_distribution<double> gauss(0.0, 1.0);
   double swerve = 0.0;  // the Ornstein-Uhlenbeck state, rad/s
   const double step_s = 1.0 / robot.frame_rate;
@@ -207,7 +296,32 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   result.camera = robot.camera;
   result.view_camera = view_camera;
   Pose2 last;
-  while (sim.trueTime() <= o.max_seconds) {
+  auto keep_pose = [&](const Pose2& pose) {
+    xy.push_back(pose.x());
+    xy.push_back(pose.y());
+    yaw.push_back(pose.yaw());
+    if (result.frames > 0) result.length += last.distanceTo(pose);
+    last = pose;
+    ++result.frames;
+  };
+  auto write_frame = [&](const fs::path& folder, const cv::Mat& image) {
+    if (!cv::imwrite((folder / (std::to_string(result.frames) + ".jpg")).string(), image, jpeg))
+      throw std::runtime_error("cannot write frames under " + folder.string());
+  };
+  if (recovery) {
+    // The context that led to the state, rendered from the drive's own mounts.
+    result.perturbation = recovery->perturbation;
+    sim::Renderer lead_in(*world, robot.camera, sim_options.render, robot.name);
+    for (const Pose2& pose : recovery->lead_in) {
+      write_frame(dir, lead_in.render(pose));
+      if (view) {
+        view->render(pose, view_image);
+        write_frame(dir / kViewFolder, view_image);
+      }
+      keep_pose(pose);
+    }
+  }
+  while (sim.trueTime() <= max_seconds) {
     const auto frame = sim.nextFrame(1.0);
     if (!frame) {  // (dropped frames are off in data collection)
       result.ended = "no frame";
@@ -232,20 +346,12 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
       break;
     }
     const Pose2 pose = sim.truePose();
-    if (!cv::imwrite((dir / (std::to_string(result.frames) + ".jpg")).string(), frame->image, jpeg))
-      throw std::runtime_error("cannot write frames under " + dir.string());
+    write_frame(dir, frame->image);
     if (view) {
       view->render(pose, view_image);
-      if (!cv::imwrite((dir / kViewFolder / (std::to_string(result.frames) + ".jpg")).string(),
-                       view_image, jpeg))
-        throw std::runtime_error("cannot write frames under " + (dir / kViewFolder).string());
+      write_frame(dir / kViewFolder, view_image);
     }
-    xy.push_back(pose.x());
-    xy.push_back(pose.y());
-    yaw.push_back(pose.yaw());
-    if (result.frames > 0) result.length += last.distanceTo(pose);
-    last = pose;
-    ++result.frames;
+    keep_pose(pose);
     auto cmd = teleop.next(*frame);
     if (!cmd) {
       result.ended = teleop.outcomeName();
@@ -290,6 +396,15 @@ void DatasetCollector::validate() {
   if (options_.world_files.empty() && options_.generate <= 0)
     throw InputError("give --worlds W.ot ... or --generate N (or both)");
   if (options_.trajectories < 1) throw InputError("--trajectories must be at least 1");
+  if (options_.recovery < 0 || options_.recovery > 50)
+    throw InputError("--recovery: expected 0 to 50 branches per drive, got " +
+                     std::to_string(options_.recovery));
+  if (!(options_.recovery_weight > 0) || !std::isfinite(options_.recovery_weight))
+    throw InputError("--recovery-weight: expected a positive sampling weight");
+  for (char c : options_.dataset_suffix)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-')
+      throw InputError("--dataset-suffix '" + options_.dataset_suffix +
+                       "': use letters, digits, '_' and '-' only");
   if (!(options_.route_length > 0)) throw InputError("--length must be > 0 metres");
   if (options_.test_fraction < 0 || options_.test_fraction >= 1)
     throw InputError("--test-fraction must be in [0, 1)");
@@ -349,15 +464,24 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
       for (int k = 0; k < options_.trajectories; ++k) {
         char name[256];
         std::snprintf(name, sizeof name, "%s_%s_%03d", world_name.c_str(), robot.name.c_str(), k);
-        jobs.push_back({worlds_[w], world_name, &robot, k, test, name,
-                        mix(mix(options_.seed, hashString(world_name)), mix(hashString(robot.name), k))});
+        const std::uint64_t seed =
+            mix(mix(options_.seed, hashString(world_name)), mix(hashString(robot.name), k));
+        jobs.push_back({worlds_[w], world_name, &robot, k, test, name, seed});
+        for (int j = 0; j < options_.recovery; ++j)
+          jobs.push_back({worlds_[w], world_name, &robot, k, test,
+                          std::string(name) + "_r" + std::to_string(j), seed, j});
       }
   }
 
-  struct Tally {
+  // Per robot: its drives, and its recovery branches (a dataset of their own, so that training
+  // can weigh them apart).
+  struct Split {
     std::vector<std::string> train, test;
     long long frames = 0;
-    double length = 0;
+  };
+  struct Tally {
+    Split drives, branches;
+    double length = 0;  // of the drives: the operator's pace
     long long steps = 0;
   };
   std::map<std::string, Tally> tally;
@@ -397,6 +521,9 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
           << job.world_name << YAML::Key << "robot" << YAML::Value << job.robot->name << YAML::Key
           << "seed" << YAML::Value << job.seed << YAML::Key << "ended" << YAML::Value
           << result.ended;
+        if (job.branch >= 0)
+          e << YAML::Key << "recovery_branch" << YAML::Value << job.branch << YAML::Key
+            << "perturbation" << YAML::Value << result.perturbation;
         if (jittersMount(options_) || options_.second_view) {
           auto mount = [&e](const char* key, const CameraConfig& c) {
             e << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
@@ -421,10 +548,15 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
     }
     if (have) {
       Tally& t = tally[job.robot->name];
-      (job.test ? t.test : t.train).push_back(job.name);
-      t.frames += result.frames;
-      t.length += result.length;
-      t.steps += result.frames - 1;
+      Split& split = job.branch < 0 ? t.drives : t.branches;
+      (job.test ? split.test : split.train).push_back(job.name);
+      split.frames += result.frames;
+      if (job.branch < 0) {
+        t.length += result.length;
+        t.steps += result.frames - 1;
+      } else {
+        ++summary.recovery;
+      }
       p.frames += result.frames;
       ++summary.trajectories;
     }
@@ -437,35 +569,46 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
   cfg << YAML::BeginMap << YAML::Key << "datasets" << YAML::Value << YAML::BeginMap;
   for (const auto& robot : options_.robots) {
     const Tally& t = tally[robot.name];
-    if (t.train.empty() && t.test.empty()) {
-      summary.empty_datasets.push_back(robot.name);  // no usable trajectory: not a dataset
+    if (t.drives.train.empty() && t.drives.test.empty()) {
+      summary.empty_datasets.push_back(robot.name);  // no usable drive: not a dataset
       continue;
     }
-    CollectSummary::Dataset d;
-    d.name = robot.name;
-    d.train = static_cast<int>(t.train.size());
-    d.test = static_cast<int>(t.test.size());
-    d.frames = t.frames;
-    d.metric_waypoint_spacing = t.steps > 0 ? t.length / t.steps : 0.0;
-    summary.datasets.push_back(d);
-    writeLines(out / "splits" / robot.name / "train" / "traj_names.txt", t.train);
-    writeLines(out / "splits" / robot.name / "test" / "traj_names.txt", t.test);
-    cfg << YAML::Key << robot.name << YAML::Value << YAML::BeginMap;
-    cfg << YAML::Key << "data_folder" << YAML::Value << (out / robot.name).string();
-    cfg << YAML::Key << "metric_waypoint_spacing" << YAML::Value << d.metric_waypoint_spacing;
-    cfg << YAML::Key << "frame_rate" << YAML::Value << robot.frame_rate;
-    cfg << YAML::Key << "robot" << YAML::Value << (robot.file.empty() ? robot.name : robot.file);
-    cfg << YAML::Key << "drive" << YAML::Value << toString(robot.drive);
-    cfg << YAML::Key << "max_v" << YAML::Value << robot.max_v;
-    cfg << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-        << "model" << YAML::Value << toString(robot.camera.model) << YAML::Key << "fov_deg"
-        << YAML::Value << robot.camera.fov_deg << YAML::Key << "mount_height" << YAML::Value
-        << robot.camera.mount_height << YAML::Key << "width" << YAML::Value << robot.camera.width
-        << YAML::Key << "height" << YAML::Value << robot.camera.height << YAML::EndMap;
-    cfg << YAML::Key << "trajectories" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-        << "train" << YAML::Value << d.train << YAML::Key << "test" << YAML::Value << d.test
-        << YAML::EndMap;
-    cfg << YAML::Key << "frames" << YAML::Value << d.frames << YAML::EndMap;
+    // The branches' sample spacing is their drives' (the operator's pace): their turns in place
+    // and restarts would shrink it and so stretch their normalised labels against the drives'.
+    const double spacing = t.steps > 0 ? t.length / t.steps : 0.0;
+    for (const bool branches : {false, true}) {
+      const Split& split = branches ? t.branches : t.drives;
+      if (split.train.empty() && split.test.empty()) continue;
+      CollectSummary::Dataset d;
+      d.name = robot.name + (branches ? kRecoveryName : "") + options_.dataset_suffix;
+      d.train = static_cast<int>(split.train.size());
+      d.test = static_cast<int>(split.test.size());
+      d.frames = split.frames;
+      d.metric_waypoint_spacing = spacing;
+      summary.datasets.push_back(d);
+      writeLines(out / "splits" / d.name / "train" / "traj_names.txt", split.train);
+      writeLines(out / "splits" / d.name / "test" / "traj_names.txt", split.test);
+      cfg << YAML::Key << d.name << YAML::Value << YAML::BeginMap;
+      // Relative to this file, so that the dataset folder can be moved or named relatively.
+      cfg << YAML::Key << "data_folder" << YAML::Value << robot.name;
+      cfg << YAML::Key << "split_folder" << YAML::Value << "splits/" + d.name;
+      cfg << YAML::Key << "metric_waypoint_spacing" << YAML::Value << d.metric_waypoint_spacing;
+      if (branches && options_.recovery_weight != 1.0)
+        cfg << YAML::Key << "weight" << YAML::Value << options_.recovery_weight;
+      cfg << YAML::Key << "frame_rate" << YAML::Value << robot.frame_rate;
+      cfg << YAML::Key << "robot" << YAML::Value << (robot.file.empty() ? robot.name : robot.file);
+      cfg << YAML::Key << "drive" << YAML::Value << toString(robot.drive);
+      cfg << YAML::Key << "max_v" << YAML::Value << robot.max_v;
+      cfg << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+          << "model" << YAML::Value << toString(robot.camera.model) << YAML::Key << "fov_deg"
+          << YAML::Value << robot.camera.fov_deg << YAML::Key << "mount_height" << YAML::Value
+          << robot.camera.mount_height << YAML::Key << "width" << YAML::Value << robot.camera.width
+          << YAML::Key << "height" << YAML::Value << robot.camera.height << YAML::EndMap;
+      cfg << YAML::Key << "trajectories" << YAML::Value << YAML::Flow << YAML::BeginMap
+          << YAML::Key << "train" << YAML::Value << d.train << YAML::Key << "test" << YAML::Value
+          << d.test << YAML::EndMap;
+      cfg << YAML::Key << "frames" << YAML::Value << d.frames << YAML::EndMap;
+    }
   }
   cfg << YAML::EndMap;
   cfg << YAML::Key << "train_worlds" << YAML::Value << YAML::Flow << summary.train_worlds;
@@ -477,6 +620,8 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
         << YAML::Value << options_.mount_pitch_jitter_deg << YAML::Key << "yaw_deg" << YAML::Value
         << options_.mount_yaw_jitter_deg << YAML::EndMap;
   if (options_.second_view) cfg << YAML::Key << "second_view" << YAML::Value << kViewFolder;
+  if (options_.recovery > 0)
+    cfg << YAML::Key << "recovery_branches" << YAML::Value << options_.recovery;
   cfg << YAML::EndMap;
   std::ofstream(out / "data_config.yaml") << cfg.c_str() << "\n";
   summary.frames = p.frames;

@@ -56,7 +56,27 @@ struct CollectOptions {
   // with one placement and a robot driving with another see the same place differently, and
   // a distance model can only learn that from pairs of views of one pose.
   bool second_view = false;
+  // Recovery branches per drive: trajectories named <drive>_r<j> that each start in a state the
+  // operator never drives into (turned up to kRecoveryMaxHeadingDeg off the route, shifted up to
+  // kRecoveryMaxLateral sideways, stopped, or slowed), seen through a context rendered along the
+  // motion that led there (the route's own past motion, moved rigidly to end in that state), and
+  // then an expert that sees the world (pure pursuit on the route) drives back onto the route and
+  // along it for kRecoverySeconds. Their future waypoints and goals depend on the route, not on
+  // the past frames: the labels that teach a policy to turn toward its goal. Ground truth makes
+  // the labels; nothing drives by it at run time. Same on-disk format as the drives.
+  // The branches of a robot form their own dataset, <robot>_recovery, with the drives' sample
+  // spacing and this sampling weight in data_config.yaml (train.py draws a dataset in
+  // proportion to weight x observations).
+  int recovery = 0;
+  double recovery_weight = 1.0;
+  // Appended to every dataset's name in data_config.yaml (folders keep the robot's name), so
+  // that several collections of the same robots train side by side (names must be unique).
+  std::string dataset_suffix;
 };
+
+constexpr double kRecoveryMaxHeadingDeg = 90;
+constexpr double kRecoveryMaxLateral = 1.0;  // m
+constexpr double kRecoverySeconds = 8.0;     // of the expert's drive after the perturbed state
 
 struct CollectProgress {
   int done = 0, total = 0, skipped = 0, dropped = 0;
@@ -66,6 +86,7 @@ struct CollectProgress {
 
 struct CollectSummary {
   int trajectories = 0, resumed = 0, dropped = 0;
+  int recovery = 0;  // of the trajectories, recovery branches
   std::map<std::string, int> dropped_because;  // why the dropped drives ended early
   long long frames = 0;
   std::vector<std::string> train_worlds, test_worlds;

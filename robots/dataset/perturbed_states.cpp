@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "core/errors.h"
 #include "robots/sim/renderer.h"
@@ -12,48 +13,61 @@
 namespace gnm {
 namespace {
 
-constexpr double kHeadingBaseline = 0.1;  // m either side of a point over which a heading is taken
 constexpr double kRouteMargin = 0.1;      // m of clearance routes keep beyond the robot's radius
 constexpr int kRouteTriesPerRoute = 4;    // planning attempts per route wanted before giving up
 constexpr int kMaxGoalSteps = 40;
 constexpr int kMaxContextFrames = 32;
 
-double radians(double deg) { return deg * std::numbers::pi / 180.0; }
-
-// A route's waypoints as a curve parameterised by arc length.
-class RouteCurve {
- public:
-  explicit RouteCurve(std::vector<Eigen::Vector2d> points) : points_(std::move(points)) {
-    cumulative_.push_back(0);
-    for (std::size_t i = 1; i < points_.size(); ++i)
-      cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
-  }
-  double length() const { return cumulative_.back(); }
-
-  Eigen::Vector2d at(double s) const {
-    s = std::clamp(s, 0.0, length());
-    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
-    const std::size_t i = std::min<std::size_t>(
-        std::max<std::ptrdiff_t>(1, it - cumulative_.begin()), points_.size() - 1);
-    const double seg = cumulative_[i] - cumulative_[i - 1];
-    const double f = seg > 0 ? (s - cumulative_[i - 1]) / seg : 0.0;
-    return points_[i - 1] + f * (points_[i] - points_[i - 1]);
-  }
-
-  // The pose at arc length s, facing along the route (the chord over kHeadingBaseline either
-  // side, so that the waypoints' resampling kinks do not show as heading noise).
-  Pose2 poseAt(double s) const {
-    const Eigen::Vector2d p = at(s);
-    const Eigen::Vector2d d = at(s + kHeadingBaseline) - at(s - kHeadingBaseline);
-    return Pose2(p.x(), p.y(), std::atan2(d.y(), d.x()));
-  }
-
- private:
-  std::vector<Eigen::Vector2d> points_;
-  std::vector<double> cumulative_;
-};
-
 }  // namespace
+
+RouteCurve::RouteCurve(std::vector<Eigen::Vector2d> points) : points_(std::move(points)) {
+  if (points_.empty()) throw std::invalid_argument("RouteCurve: a route needs a point");
+  cumulative_.push_back(0);
+  for (std::size_t i = 1; i < points_.size(); ++i)
+    cumulative_.push_back(cumulative_.back() + (points_[i] - points_[i - 1]).norm());
+}
+
+Eigen::Vector2d RouteCurve::at(double s) const {
+  if (points_.size() == 1) return points_[0];
+  s = std::clamp(s, 0.0, length());
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
+  const std::size_t i = std::min<std::size_t>(
+      std::max<std::ptrdiff_t>(1, it - cumulative_.begin()), points_.size() - 1);
+  const double seg = cumulative_[i] - cumulative_[i - 1];
+  const double f = seg > 0 ? (s - cumulative_[i - 1]) / seg : 0.0;
+  return points_[i - 1] + f * (points_[i] - points_[i - 1]);
+}
+
+Pose2 RouteCurve::poseAt(double s) const {
+  const Eigen::Vector2d p = at(s);
+  const Eigen::Vector2d d = at(s + kHeadingBaseline) - at(s - kHeadingBaseline);
+  return Pose2(p.x(), p.y(), std::atan2(d.y(), d.x()));
+}
+
+std::vector<Eigen::Vector2d> RouteCurve::from(double s) const {
+  std::vector<Eigen::Vector2d> out = {at(s)};
+  for (std::size_t i = 0; i < points_.size(); ++i)
+    if (cumulative_[i] > s) out.push_back(points_[i]);
+  if (out.size() == 1) out.push_back(points_.back());
+  return out;
+}
+
+Pose2 perturbationOffset(const Perturbation& p) {
+  return p.kind == PerturbationKind::kLateral ? Pose2(0, p.value, 0)
+                                              : Pose2(0, 0, p.value * std::numbers::pi / 180.0);
+}
+
+std::vector<Pose2> perturbedContext(const std::vector<Pose2>& past, const Pose2& offset,
+                                    bool stopped) {
+  if (past.empty()) return {};
+  const Pose2 state = past.back() * offset;
+  if (stopped) return std::vector<Pose2>(past.size(), state);
+  const Pose2 moved = state * past.back().inverse();
+  std::vector<Pose2> out;
+  out.reserve(past.size());
+  for (const Pose2& q : past) out.push_back(moved * q);
+  return out;
+}
 
 std::string toString(PerturbationKind kind) {
   switch (kind) {
@@ -106,19 +120,11 @@ PerturbedStateSampler::~PerturbedStateSampler() = default;
 
 bool PerturbedStateSampler::perturb(const std::vector<Pose2>& past, const Perturbation& p,
                                     const Pose2& goal, PerturbedState& out) const {
-  const Pose2& base = past.back();
-  const Pose2 offset =
-      p.kind == PerturbationKind::kLateral ? Pose2(0, p.value, 0) : Pose2(0, 0, radians(p.value));
-  const Pose2 state = base * offset;
   out = PerturbedState{};
   out.perturbation = p;
-  if (p.kind == PerturbationKind::kStopped) {
-    out.context_poses.assign(past.size(), state);
-  } else {
-    // The route's past motion moved rigidly onto the perturbed state: the same drive, offset.
-    const Pose2 moved = state * base.inverse();
-    for (const Pose2& q : past) out.context_poses.push_back(moved * q);
-  }
+  out.context_poses =
+      perturbedContext(past, perturbationOffset(p), p.kind == PerturbationKind::kStopped);
+  const Pose2& state = out.context_poses.back();
   for (const Pose2& q : out.context_poses)
     if (!planner_->map().discFree(q.x(), q.y(), robot_.geometry.radius)) return false;
   cv::Mat still;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <Eigen/Core>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -41,6 +42,34 @@ struct PerturbedState {
   double goal_bearing = 0;
   double goal_distance = 0;
 };
+
+// A route's waypoints as a curve parameterised by arc length.
+class RouteCurve {
+ public:
+  explicit RouteCurve(std::vector<Eigen::Vector2d> points);
+  double length() const { return cumulative_.back(); }
+  Eigen::Vector2d at(double s) const;  // clamped to the ends
+  // The pose at arc length s, facing along the route (the chord over kHeadingBaseline either
+  // side, so that the waypoints' resampling kinks do not show as heading noise).
+  Pose2 poseAt(double s) const;
+  // The route from arc length s to its end: the point at s, then the waypoints beyond it.
+  std::vector<Eigen::Vector2d> from(double s) const;
+
+  static constexpr double kHeadingBaseline = 0.1;  // m either side of a point
+
+ private:
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<double> cumulative_;
+};
+
+// The poses of a context that ends in a perturbed state: `past` (a route's poses, oldest first,
+// the unperturbed state last) moved rigidly so that its last pose becomes last * offset (a robot
+// that drifted off the route drove the route's shape, offset), or, for a stopped robot, that
+// one pose repeated.
+std::vector<Pose2> perturbedContext(const std::vector<Pose2>& past, const Pose2& offset,
+                                    bool stopped);
+// The offset (in the state's own frame) that a perturbation applies.
+Pose2 perturbationOffset(const Perturbation& p);
 
 // One place on a route: its pose, the goal a few steps ahead on the route and the view from
 // there (what a map recorded along the route would hold), and the perturbed states around it.

@@ -122,6 +122,64 @@ TEST(DatasetPipeline, CollectsASecondViewFromAnotherCameraMountOfEachPose) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
 }
 
+TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt) {
+  const fs::path dir = tempDir("dataset_recovery");
+  const fs::path data = dir / "data";
+  auto r = runGnm({"dataset", "collect", "--generate", "1", "--world-size", "10", "--robots",
+                   "vizbot", "--out", data.string(), "--trajectories", "2", "--length", "10",
+                   "--recovery", "6", "--recovery-weight", "2", "--test-fraction", "0", "--seed",
+                   "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("recovery branches"), std::string::npos) << r.out;
+  // Each branch is a trajectory of the <robot>_recovery dataset, with the drives' spacing; its
+  // context (the first 6 frames) ends in the perturbed state, and the expert's waypoints from
+  // there turn against the heading error: toward the route, where the goals lie.
+  const std::string check =
+      "import math, pickle, re, sys, yaml\n"
+      "root = sys.argv[1]\n"
+      "cfg = yaml.safe_load(open(root + '/data_config.yaml'))['datasets']\n"
+      "drives, branches = cfg['vizbot'], cfg['vizbot_recovery']\n"
+      "assert branches['metric_waypoint_spacing'] == drives['metric_waypoint_spacing']\n"
+      "assert branches['weight'] == 2 and 'weight' not in drives, cfg\n"
+      "assert branches['data_folder'] == 'vizbot', branches\n"
+      "names = open(root + '/splits/vizbot_recovery/train/traj_names.txt').read().split()\n"
+      "assert len(names) >= 6 and all(re.search('_r[0-9]+$', n) for n in names), names\n"
+      "assert not set(names) & set(open(root + '/splits/vizbot/train/traj_names.txt').read().split())\n"
+      "turned = back = 0\n"
+      "for n in names:\n"
+      "    d = root + '/vizbot/' + n\n"
+      "    side = yaml.safe_load(open(d + '/gnm_traj.yaml'))\n"
+      "    t = pickle.load(open(d + '/traj_data.pkl', 'rb'))\n"
+      "    yaw, xy = t['yaw'], t['position']\n"
+      "    if side['ended'] == 'collision':\n"
+      "        continue\n"
+      "    assert len(yaw) >= 20 + 6, (n, len(yaw))\n"
+      "    # The drive it branched from tracks the route (no steering noise here).\n"
+      "    route = pickle.load(open(root + '/vizbot/' + n.rsplit('_r', 1)[0] + '/traj_data.pkl', 'rb'))['position']\n"
+      "    off = lambda p: min(math.dist(p, q) for q in route)\n"
+      "    m = re.match(r'lateral ([-+.0-9]+) m', side['perturbation'])\n"
+      "    if m:\n"
+      "        assert off(xy[5]) > 0.5 * abs(float(m.group(1))), (n, off(xy[5]))\n"
+      "    assert off(xy[-1]) < 0.25, (n, 'ends off the route', off(xy[-1]))\n"
+      "    back += 1\n"
+      "    m = re.match(r'(stopped, )?heading ([-+0-9]+) deg$', side['perturbation'])\n"
+      "    if m and abs(float(m.group(2))) >= 30:\n"
+      "        err = float(m.group(2))\n"
+      "        turn = math.degrees(math.remainder(yaw[5 + 10] - yaw[5], 2 * math.pi))\n"
+      "        turned += turn * err < 0\n"
+      "assert back >= 6, back\n"
+      "assert turned >= 1, 'no branch turned back'\n"
+      "print('branches', len(names), 'back on the route', back, 'turned back', turned)\n";
+  r = checkDataset(dir, check, data);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
+              (dir / "bad").string(), "--recovery", "-1"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--recovery"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "vizbot"));
+}
+
 TEST(DatasetPipeline, CollectRefusesBadWorldsAndRobotsBeforeDriving) {
   const fs::path dir = tempDir("dataset_bad");
   writeFile(dir / "broken.ot", "not an octree");

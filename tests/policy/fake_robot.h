@@ -107,14 +107,17 @@ class FakeNavigatorModel : public NavigatorModel {
     ++predictions;
     if (throw_predict) throw std::runtime_error("fake model: inference failed");
     GnmPrediction p;
-    p.distance =
-        nan_predict ? std::numeric_limits<float>::quiet_NaN() : inner.distances(context, {goal})[0];
-    for (int k = 0; k < 5; ++k) p.waypoints.push_back({forward * (k + 1), 0.0f, 1.0f, 0.0f});
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const bool broken_now = nan_after >= 0 && predictions > nan_after;
+    p.distance = nan_predict ? nan : inner.distances(context, {goal})[0];
+    for (int k = 0; k < 5; ++k)
+      p.waypoints.push_back({broken_now ? nan : forward * (k + 1), 0.0f, 1.0f, 0.0f});
     return p;
   }
 
   FakeDistanceModel inner;
   bool throw_predict = false, throw_distances = false, nan_predict = false;
+  int nan_after = -1;  // >= 0: the waypoints turn NaN after this many predictions (mid-run)
   float forward = 1.0f;  // normalised units per step
   int predictions = 0;
 };

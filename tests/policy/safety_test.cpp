@@ -103,6 +103,20 @@ TEST(Safety, NonFiniteModelOutputStopsTheRobot) {
   EXPECT_TRUE(onlyZeroCommands(s.robot));
 }
 
+TEST(Safety, WaypointsThatTurnNaNMidRunStopTheRobot) {
+  Scene s;
+  s.model.nan_after = 3;  // it drove on three good answers first
+  const NavigationResult r = s.run();
+  EXPECT_EQ(r.outcome, RunOutcome::kModelFailure) << r.reason;
+  EXPECT_NE(r.reason.find("non-finite"), std::string::npos) << r.reason;
+  EXPECT_TRUE(s.sawEvent("model_failure"));
+  bool moved = false;
+  for (const auto& c : s.robot.commands) moved |= c.v != 0 || c.w != 0;
+  EXPECT_TRUE(moved) << "the good answers should have driven it";
+  EXPECT_TRUE(s.robot.last.v == 0 && s.robot.last.w == 0);
+  EXPECT_EQ(s.robot.calls.back(), 's');
+}
+
 TEST(Safety, LostTurnsInPlaceThenGivesUp) {
   Scene s(northward(50, 50, 5));  // nothing there looks like the map
   s.options.safety.lost_steps = 4;

@@ -111,5 +111,34 @@ TEST(PerturbedStates, BadOptionsAreInputErrors) {
       InputError);
 }
 
+TEST(PerturbedStates, AContextMovesRigidlyOntoThePerturbedStateOrStandsStill) {
+  const std::vector<Pose2> past = {{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}};
+  const Pose2 offset(0, 0.5, 30 * kDeg);
+  const auto moved = perturbedContext(past, offset, false);
+  ASSERT_EQ(moved.size(), past.size());
+  EXPECT_NEAR(moved.back().x(), 0.2, 1e-9);
+  EXPECT_NEAR(moved.back().y(), 0.5, 1e-9);
+  EXPECT_NEAR(moved.back().yaw(), 30 * kDeg, 1e-9);
+  for (std::size_t i = 1; i < moved.size(); ++i) {  // the same motion: 0.1 m a step, straight
+    EXPECT_NEAR(moved[i - 1].distanceTo(moved[i]), 0.1, 1e-9);
+    const Eigen::Vector2d step = moved[i].translation() - moved[i - 1].translation();
+    EXPECT_NEAR(std::atan2(step.y(), step.x()), 30 * kDeg, 1e-9);
+  }
+  const auto still = perturbedContext(past, offset, true);
+  for (const Pose2& q : still) EXPECT_NEAR(q.distanceTo(moved.back()), 0, 1e-9);
+  EXPECT_TRUE(perturbedContext({}, offset, false).empty());
+}
+
+TEST(PerturbedStates, ARouteCurveContinuesFromAnyArcLength) {
+  const RouteCurve curve({{0, 0}, {2, 0}, {2, 3}});
+  EXPECT_NEAR(curve.length(), 5, 1e-12);
+  const auto rest = curve.from(1.0);
+  ASSERT_EQ(rest.size(), 3u);
+  EXPECT_NEAR((rest[0] - Eigen::Vector2d(1, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((rest[2] - Eigen::Vector2d(2, 3)).norm(), 0, 1e-12);
+  EXPECT_NEAR(curve.poseAt(3.0).yaw(), std::numbers::pi / 2, 1e-9);
+  EXPECT_EQ(curve.from(5.0).size(), 2u);  // at the end: still a path of two points
+}
+
 }  // namespace
 }  // namespace gnm
