@@ -5,6 +5,7 @@
 
 #include "cli/command_context.h"
 #include "core/json_writer.h"
+#include "policy/model_learner.h"
 #include "robots/dataset/dataset_collector.h"
 #include "robots/robot_catalog.h"
 
@@ -17,6 +18,7 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
   auto o = std::make_shared<CollectOptions>();
   auto robots = std::make_shared<std::vector<std::string>>();
   auto json = std::make_shared<bool>(false);
+  auto policy = std::make_shared<std::string>();
   auto* collect = dataset->add_subcommand(
       "collect",
       "Drive simulated robots along collision-free routes through many worlds and write the\n"
@@ -69,17 +71,21 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
   collect->add_option("--recovery-weight", o->recovery_weight,
                       "Sampling weight of the <robot>_recovery datasets in data_config.yaml")
       ->capture_default_str();
+  collect->add_option("--policy", *policy,
+                      "DAgger: a model bundle (MODEL.yaml) that drives each drive's route itself; "
+                      "the --recovery N branches start at states it reached (<robot>_dagger)");
   collect->add_option("--dataset-suffix", o->dataset_suffix,
                       "Appended to each dataset's name in data_config.yaml (e.g. _recovery), so "
                       "that collections of the same robots train side by side");
   collect->add_flag("--json", *json, "Print the summary as JSON");
-  collect->callback([&ctx, o, robots, json, mount_jitter] {
+  collect->callback([&ctx, o, robots, json, mount_jitter, policy] {
     if (!mount_jitter->empty()) {
       o->mount_height_jitter = (*mount_jitter)[0];
       o->mount_pitch_jitter_deg = (*mount_jitter)[1];
       o->mount_yaw_jitter_deg = (*mount_jitter)[2];
     }
-    ctx.run = [&ctx, o, robots, json] {
+    ctx.run = [&ctx, o, robots, json, policy] {
+      if (!policy->empty()) o->learner = std::make_shared<ModelLearner>(GnmModel::load(*policy));
       RobotCatalog catalog;
       for (const auto& r : *robots) o->robots.push_back(catalog.load(r));
       DatasetCollector collector(*o);

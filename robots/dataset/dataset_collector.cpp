@@ -73,71 +73,9 @@ struct TrajectoryResult {
   std::string perturbation;          // recovery branches: the state it started in
 };
 
-// Where a recovery branch starts: the poses of its context before the state (oldest first),
-// the state, and what was done to reach it.
-struct RecoveryStart {
-  std::vector<Pose2> lead_in;
-  Pose2 state;
-  double arc_length = 0;  // where on the route it branched off
-  std::string perturbation;
-};
-
-constexpr const char* kRecoveryName = "_recovery";  // appended to a robot's name: its branches
-constexpr int kRecoveryContextFrames = 6;  // the current frame and the training's 5 of context
-constexpr int kRecoveryDraws = 12;         // perturbations tried per branch before giving up
-
-// Draws branch j of `branches` along a route: a place in the j-th equal stretch of the route,
-// and a state off it there whose whole context keeps the robot's disc clear of obstacles.
-std::optional<RecoveryStart> drawRecoveryStart(const RouteCurve& route, double step, int j,
-                                               int branches, const sim::OccupancyMap& map,
-                                               double radius, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto sign = [&] { return unit(rng) < 0.5 ? -1.0 : 1.0; };
-  const double ahead = 2.0;  // m of route left after the state, at least
-  for (int draw = 0; draw < kRecoveryDraws; ++draw) {
-    // Slowed robots saw their past at a shorter step.
-    const double kind = unit(rng);
-    const bool stopped = kind >= 0.6 && kind < 0.8, slowed = kind >= 0.8;
-    const double past_step = slowed ? step * (0.15 + 0.35 * unit(rng)) : step;
-    const double before = (kRecoveryContextFrames - 1) * past_step;
-    const double span = route.length() - before - ahead;
-    if (span <= 0) return std::nullopt;
-    const double s = before + span * (j + unit(rng)) / branches;
-    std::vector<Pose2> past;
-    for (int k = kRecoveryContextFrames - 1; k >= 0; --k)
-      past.push_back(route.poseAt(s - k * past_step));
-    double lateral = 0, heading_deg = 0;
-    char what[96];
-    if (kind < 0.35) {
-      heading_deg = sign() * (15 + (kRecoveryMaxHeadingDeg - 15) * unit(rng));
-      std::snprintf(what, sizeof what, "heading %+.0f deg", heading_deg);
-    } else if (kind < 0.6) {
-      lateral = sign() * (0.2 + (kRecoveryMaxLateral - 0.2) * unit(rng));
-      heading_deg = 15 * (2 * unit(rng) - 1);
-      std::snprintf(what, sizeof what, "lateral %+.2f m, heading %+.0f deg", lateral, heading_deg);
-    } else if (stopped) {
-      heading_deg = kRecoveryMaxHeadingDeg * (2 * unit(rng) - 1);
-      std::snprintf(what, sizeof what, "stopped, heading %+.0f deg", heading_deg);
-    } else {
-      heading_deg = 45 * (2 * unit(rng) - 1);
-      std::snprintf(what, sizeof what, "slowed to %.2f, heading %+.0f deg", past_step / step,
-                    heading_deg);
-    }
-    const Pose2 offset = Pose2(0, lateral, 0) * Pose2(0, 0, heading_deg * M_PI / 180.0);
-    std::vector<Pose2> context = perturbedContext(past, offset, stopped);
-    bool free = true;
-    for (const Pose2& q : context) free = free && map.discFree(q.x(), q.y(), radius);
-    if (!free) continue;
-    RecoveryStart start;
-    start.state = context.back();
-    context.pop_back();
-    start.lead_in = std::move(context);
-    start.arc_length = s;
-    start.perturbation = what;
-    return start;
-  }
-  return std::nullopt;
-}
+// Appended to a robot's name: the dataset of its branches (drawn perturbations, or a learner's).
+constexpr const char* kRecoveryName = "_recovery";
+constexpr const char* kDaggerName = "_dagger";
 
 bool jittersMount(const CollectOptions& o) {
   return o.mount_height_jitter > 0 || o.mount_pitch_jitter_deg > 0 || o.mount_yaw_jitter_deg > 0;
@@ -221,9 +159,13 @@ std::optional<sim::Route> planRoute(const sim::RoutePlanner& planner, const sim:
   return all;
 }
 
+// The learner's drive of each route that has branches left to make, driven once (by the first
+// branch that needs it) and kept for the drive's other branches.
+using LearnerDrives = std::map<std::string, LearnerDrive>;
+
 TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& world,
                        const sim::RoutePlanner& planner, const CollectOptions& o,
-                       const fs::path& dir) {
+                       const fs::path& dir, LearnerDrives& learner_drives) {
   std::mt19937_64 rng(job.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // Mounts come from their own stream, so that turning the jitter on leaves the routes as they
@@ -253,20 +195,40 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   sim_options.start = Pose2(route->waypoints[0].x(), route->waypoints[0].y(), std::atan2(d.y(), d.x()));
   sim_options.seed = job.seed;
   double max_seconds = o.max_seconds;
-  std::optional<RecoveryStart> recovery;
+  std::optional<BranchStart> recovery;
   if (job.branch >= 0) {
-    // The branch's own stream, so that the drive and each branch stay as they are when the
-    // number of branches changes.
-    std::mt19937_64 branch_rng(mix(job.seed, 0x7265636fULL + job.branch));
     const RouteCurve curve(route->waypoints);
-    recovery = drawRecoveryStart(curve, speed / robot.frame_rate, job.branch, o.recovery,
-                                 planner.map(), robot.geometry.radius, branch_rng);
-    if (!recovery) {
-      TrajectoryResult none;
+    TrajectoryResult none;
+    if (o.learner) {
+      const std::string drive_name = job.name.substr(0, job.name.rfind('_'));
+      auto it = learner_drives.find(drive_name);
+      if (it == learner_drives.end()) {
+        LearnerDriveOptions lo = o.learner_drive;
+        lo.seed = mix(job.seed, 0x6c6561726eULL);
+        it = learner_drives
+                 .emplace(drive_name, driveLearner(*o.learner, world, planner.map(), robot, curve,
+                                                   speed, o.recovery, lo))
+                 .first;
+      }
+      if (job.branch < static_cast<int>(it->second.starts.size()))
+        recovery = it->second.starts[job.branch];
+      none.ended = "learner reached no more states";
+    } else {
+      // The branch's own stream, so that the drive and each branch stay as they are when the
+      // number of branches changes.
+      std::mt19937_64 branch_rng(mix(job.seed, 0x7265636fULL + job.branch));
+      recovery = drawRecoveryStart(curve, speed / robot.frame_rate, job.branch, o.recovery,
+                                   planner.map(), robot.geometry.radius, branch_rng);
       none.ended = "no free perturbed state";
+    }
+    if (!recovery) return none;
+    auto back = expertPath(*recovery, curve, planner, robot.geometry.radius,
+                           mix(job.seed, 0x6261636bULL + job.branch));
+    if (!back) {
+      none.ended = "no way back to the route";
       return none;
     }
-    path.waypoints = curve.from(recovery->arc_length);
+    path.waypoints = std::move(*back);
     sim_options.start = recovery->state;
     sim_options.seed = mix(job.seed, job.branch);
     max_seconds = kRecoverySeconds;
@@ -310,7 +272,7 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   };
   if (recovery) {
     // The context that led to the state, rendered from the drive's own mounts.
-    result.perturbation = recovery->perturbation;
+    result.perturbation = recovery->origin;
     sim::Renderer lead_in(*world, robot.camera, sim_options.render, robot.name);
     for (const Pose2& pose : recovery->lead_in) {
       write_frame(dir, lead_in.render(pose));
@@ -399,6 +361,9 @@ void DatasetCollector::validate() {
   if (options_.recovery < 0 || options_.recovery > 50)
     throw InputError("--recovery: expected 0 to 50 branches per drive, got " +
                      std::to_string(options_.recovery));
+  if (options_.learner && options_.recovery < 1)
+    throw InputError("--policy: give --recovery N, the states of each drive the model's own drive "
+                     "hands to the expert");
   if (!(options_.recovery_weight > 0) || !std::isfinite(options_.recovery_weight))
     throw InputError("--recovery-weight: expected a positive sampling weight");
   for (char c : options_.dataset_suffix)
@@ -469,7 +434,8 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
         jobs.push_back({worlds_[w], world_name, &robot, k, test, name, seed});
         for (int j = 0; j < options_.recovery; ++j)
           jobs.push_back({worlds_[w], world_name, &robot, k, test,
-                          std::string(name) + "_r" + std::to_string(j), seed, j});
+                          std::string(name) + (options_.learner ? "_d" : "_r") + std::to_string(j),
+                          seed, j});
       }
   }
 
@@ -490,6 +456,7 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
   std::shared_ptr<const sim::World> world;
   std::string world_file;
   std::map<std::string, std::unique_ptr<sim::RoutePlanner>> planners;  // per robot, this world
+  LearnerDrives learner_drives;
   for (const Job& job : jobs) {
     const fs::path dir = out / job.robot->name / job.name;
     p.current = job.name;
@@ -507,13 +474,14 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
         world = sim::World::loadShared(job.world);
         world_file = job.world;
         planners.clear();
+        learner_drives.clear();
       }
       auto& planner = planners[job.robot->name];
       if (!planner) planner = std::make_unique<sim::RoutePlanner>(*world, *job.robot);
       const fs::path tmp = dir.string() + ".partial";
       fs::remove_all(tmp);
       fs::create_directories(tmp);
-      result = drive(job, world, *planner, options_, tmp);
+      result = drive(job, world, *planner, options_, tmp, learner_drives);
       if (result.frames >= options_.min_frames) {
         YAML::Emitter e;
         e << YAML::BeginMap << YAML::Key << "frames" << YAML::Value << result.frames << YAML::Key
@@ -580,7 +548,8 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
       const Split& split = branches ? t.branches : t.drives;
       if (split.train.empty() && split.test.empty()) continue;
       CollectSummary::Dataset d;
-      d.name = robot.name + (branches ? kRecoveryName : "") + options_.dataset_suffix;
+      d.name = robot.name + (branches ? (options_.learner ? kDaggerName : kRecoveryName) : "") +
+               options_.dataset_suffix;
       d.train = static_cast<int>(split.train.size());
       d.test = static_cast<int>(split.test.size());
       d.frames = split.frames;

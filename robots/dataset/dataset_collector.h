@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "robots/dataset/branch_starts.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -69,14 +71,17 @@ struct CollectOptions {
   // proportion to weight x observations).
   int recovery = 0;
   double recovery_weight = 1.0;
+  // DAgger: with a learner, the branches start at states the learner reached driving the drive's
+  // route itself (its own context, the frames it saw), not at drawn perturbations; they form
+  // the dataset <robot>_dagger. One learner for every robot, used from this thread only.
+  std::shared_ptr<Learner> learner;
+  LearnerDriveOptions learner_drive;
   // Appended to every dataset's name in data_config.yaml (folders keep the robot's name), so
   // that several collections of the same robots train side by side (names must be unique).
   std::string dataset_suffix;
 };
 
-constexpr double kRecoveryMaxHeadingDeg = 90;
-constexpr double kRecoveryMaxLateral = 1.0;  // m
-constexpr double kRecoverySeconds = 8.0;     // of the expert's drive after the perturbed state
+
 
 struct CollectProgress {
   int done = 0, total = 0, skipped = 0, dropped = 0;

@@ -180,6 +180,47 @@ TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt
   EXPECT_FALSE(fs::exists(dir / "bad" / "vizbot"));
 }
 
+TEST(DatasetPipeline, DaggerBranchesStartWhereTheModelDroveAndTheExpertLabelsThem) {
+  const fs::path dir = tempDir("dataset_dagger");
+  const fs::path data = dir / "data";
+  const std::string model = sourcePath("examples/models/gnm_sim.yaml");
+  auto r = runGnm({"dataset", "collect", "--generate", "1", "--world-size", "10", "--robots",
+                   "vizbot", "--out", data.string(), "--trajectories", "1", "--length", "10",
+                   "--recovery", "4", "--policy", model, "--test-fraction", "0", "--seed", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  // The branches' contexts are the model's own drive: they start at its places along the
+  // route, the last where its drive ended; the expert's drive from there labels them.
+  const std::string check =
+      "import pickle, re, sys, yaml\n"
+      "root = sys.argv[1]\n"
+      "cfg = yaml.safe_load(open(root + '/data_config.yaml'))['datasets']\n"
+      "assert set(cfg) == {'vizbot', 'vizbot_dagger'}, cfg\n"
+      "names = open(root + '/splits/vizbot_dagger/train/traj_names.txt').read().split()\n"
+      "assert names and all(re.search('_d[0-9]+$', n) for n in names), names\n"
+      "places = []\n"
+      "for n in names:\n"
+      "    side = yaml.safe_load(open(root + '/vizbot/' + n + '/gnm_traj.yaml'))\n"
+      "    m = re.match(r'learner at ([.0-9]+) m, ([.0-9]+) m off the route', side['perturbation'])\n"
+      "    assert m, side\n"
+      "    places.append(float(m.group(1)))\n"
+      "    t = pickle.load(open(root + '/vizbot/' + n + '/traj_data.pkl', 'rb'))\n"
+      "    assert len(t['yaw']) == side['frames'] >= 20, (n, side)\n"
+      "assert places == sorted(places), places\n"
+      "print('dagger branches', len(names), places)\n";
+  r = checkDataset(dir, check, data);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+
+  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
+              (dir / "bad").string(), "--policy", model});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--recovery"), std::string::npos) << r.out;
+  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
+              (dir / "bad2").string(), "--policy", (dir / "no_such.yaml").string(), "--recovery",
+              "2"});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("no_such.yaml"), std::string::npos) << r.out;
+}
+
 TEST(DatasetPipeline, CollectRefusesBadWorldsAndRobotsBeforeDriving) {
   const fs::path dir = tempDir("dataset_bad");
   writeFile(dir / "broken.ot", "not an octree");
