@@ -55,5 +55,9 @@ add_test(NAME python_train_pipeline
 add_test(NAME python_train_distributed
          COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_train_distributed.py
                  --workdir ${CMAKE_BINARY_DIR}/test-tmp/train_distributed)
+# One DAgger round at toy size: the shipped model drives, the expert labels, train, export (~15 s).
+add_test(NAME python_dagger
+         COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_dagger.py
+                 --gnm $<TARGET_FILE:gnm> --workdir ${CMAKE_BINARY_DIR}/test-tmp/dagger)
 set_tests_properties(python_export python_dataset python_photometric python_train_pipeline
-                     python_train_distributed PROPERTIES LABELS python TIMEOUT 900)
+                     python_train_distributed python_dagger PROPERTIES LABELS python TIMEOUT 900)
