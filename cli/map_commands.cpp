@@ -31,6 +31,7 @@
 #include "mapping/recorder.h"
 #include "mapping/topomap_folder.h"
 #include "policy/gnm_model.h"
+#include "policy/link_pose.h"
 #include "policy/view_place_check.h"
 #include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
@@ -747,11 +748,15 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
                                        [&](const std::string& stage, std::size_t done,
                                            std::size_t total) { bar(done, total, stage); });
         bar.done();
+        // Where each link between traversals puts the other node (the taught path continues
+        // across it through that pose); links made before, without one, get one too.
+        ParallaxLinkPose poser(images, traversalCameras(store));
+        const LinkPoseReport posed = poseLinks(map, poser);
         const double took = seconds(t0);
         std::size_t across = 0;
         for (const auto& e : r.added)
           across += map.node(e.from).traversal != map.node(e.to).traversal ? 1 : 0;
-        const bool save = !*dry && !r.added.empty();
+        const bool save = !*dry && (!r.added.empty() || posed.posed > 0);
         if (!*dry && r.embeddings_computed) store.saveEmbeddings(model->name(), embeddings.all());
         if (save) {
           store.save(map);
@@ -768,6 +773,8 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
           j.field("added", static_cast<long long>(r.added.size()));
           j.field("across_traversals", static_cast<long long>(across));
           j.field("by_view", static_cast<long long>(r.by_place));
+          j.field("poses_asked", static_cast<long long>(posed.asked));
+          j.field("posed", static_cast<long long>(posed.posed));
           j.key("edges").beginArray();
           for (const auto& e : r.added) {
             j.beginObject().field("from", static_cast<long long>(e.from));
@@ -781,8 +788,10 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
                 << " across traversals, " << r.by_place
                 << " over the threshold where the images share a view) from " << r.candidate_pairs
                 << " candidate pairs: " << r.scored << " directions scored in " << r.model_calls
-                << " model calls, " << std::fixed << std::setprecision(1) << took << " s"
-                << (save ? "; saved" : "") << "\n";
+                << " model calls; " << posed.posed << " of " << posed.asked
+                << " node pairs between traversals given a relative pose from their images, "
+                << std::fixed << std::setprecision(1) << took << " s" << (save ? "; saved" : "")
+                << "\n";
         return 0;
       };
     });

@@ -13,6 +13,7 @@
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/run_log.h"
+#include "policy/link_pose.h"
 #include "policy/view_place_check.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
@@ -131,6 +132,8 @@ MapBuild buildGnmMap(const fs::path& chain_dir, const fs::path& out_dir, GnmMode
   NodeEmbeddings embeddings(model, map, images);
   ViewPlaceCheck place(traversalCameras(store));
   b.links = Linker(model, images, {}, &place).link(map, embeddings).added.size();
+  ParallaxLinkPose poser(images, traversalCameras(store));
+  b.posed_links = poseLinks(map, poser).posed;
   store.save(map);
   embeddings.computeAll();
   store.saveEmbeddings(model.name(), embeddings.all());

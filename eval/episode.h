@@ -67,6 +67,7 @@ TeachRun recordTeach(std::shared_ptr<const sim::World> world, const RobotConfig&
 // model, with the node embeddings saved so navigation starts with them.
 struct MapBuild {
   std::size_t nodes_before = 0, nodes_after = 0, links = 0;
+  std::size_t posed_links = 0;  // node pairs between traversals given a relative pose
 };
 MapBuild buildGnmMap(const std::filesystem::path& chain_dir, const std::filesystem::path& out_dir,
                      GnmModel& model);

@@ -72,9 +72,15 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
   for (std::size_t k = 1; k < path.size(); ++k) {
     const MapNode& a = map_.node(path[k - 1]);
     const MapNode& b = map_.node(path[k]);
-    // Across a linked edge (another traversal) the two nodes are taken to be one place.
+    // Across an edge to another traversal: the pose the link's images gave (map link), else
+    // the two nodes taken to be one place.
     const bool same = a.traversal == b.traversal;
-    const Pose2 step = same ? a.odometry->relative(*b.odometry) : Pose2();
+    Pose2 step;
+    if (same) {
+      step = a.odometry->relative(*b.odometry);
+    } else if (const MapEdge* e = map_.findEdge(a.id, b.id); e && e->pose) {
+      step = e->pose->to_in_from;
+    }
     const double length = step.translation().norm();
     // A path that runs a traversal backwards faces away from its images: not replayable.
     if (same && length > kMinSegment && step.x() < 0) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace gnm {
@@ -348,6 +349,28 @@ TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
   ASSERT_TRUE(tracker.available());
   tracker.predict(1, Pose2());                            // halfway to node 1: 0.1 m along
   EXPECT_NEAR(tracker.propose(5)->remaining, 0.7, 1e-9);  // 0.3 + 0 (the link) + 0.4
+}
+
+TEST(TaughtPath, ALinkWithAPoseContinuesThroughIt) {
+  TopoMap map = straightMap(3, 0);
+  for (int k = 0; k < 3; ++k) {
+    MapNode n;
+    n.id = 10 + k;
+    n.image = "images/b" + std::to_string(k) + ".png";
+    n.time = k;
+    n.traversal = 1;
+    n.odometry = Pose2(7, 7, 1.0) * Pose2(0.2 * k, 0, 0);
+    map.addNode(n);
+  }
+  // The link's images put node 10 0.3 m ahead of node 2 and 0.4 m to its left, turned 90 deg.
+  MapEdge link{2, 10, 1.0, EdgeKind::kLinked, "m"};
+  link.pose = EdgePose{Pose2(0.3, 0.4, std::numbers::pi / 2), 0.05, 0.02};
+  map.addEdge(link);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath({0, 1, 2, 10, 11, 12});
+  ASSERT_TRUE(tracker.available());
+  tracker.predict(1, Pose2());                            // halfway to node 1: 0.1 m along
+  EXPECT_NEAR(tracker.propose(5)->remaining, 1.2, 1e-9);  // 0.3 + 0.5 (the link) + 0.4
 }
 
 TEST(TaughtPath, AWeakEstimateLeansLessAndNeverReanchors) {
