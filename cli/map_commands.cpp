@@ -742,7 +742,9 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         embeddings.preload(store.loadEmbeddings(model->name()));
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("link");
-        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : traversalCameras(store));
+        ParallaxLinkPose poser(images, traversalCameras(store));
+        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : traversalCameras(store),
+                             {}, &poser);
         const LinkReport r = Linker(*model, images, *opt, &place)
                                  .link(map, embeddings,
                                        [&](const std::string& stage, std::size_t done,
@@ -750,7 +752,6 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         bar.done();
         // Where each link between traversals puts the other node (the taught path continues
         // across it through that pose); links made before, without one, get one too.
-        ParallaxLinkPose poser(images, traversalCameras(store));
         const LinkPoseReport posed = poseLinks(map, poser);
         const double took = seconds(t0);
         std::size_t across = 0;

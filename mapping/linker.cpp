@@ -115,7 +115,7 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
         const MapNode& f = map.node(from);
         const MapNode& t = map.node(to);
         ++report.place_checked;
-        if (place_->samePlace(f, images_.get(f), t, images_.get(t))) goals[from].push_back(to);
+        if (place_->samePlace(map, f, images_.get(f), t, images_.get(t))) goals[from].push_back(to);
       }
     }
   }
@@ -148,7 +148,7 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
           const MapNode& b = map.node(list[i]);
           if (!place_ || !std::isfinite(dist) || a.traversal == b.traversal) continue;
           ++report.place_checked;
-          if (const auto score = place_->samePlace(a, images_.get(a), b, batch[i - start]))
+          if (const auto score = place_->samePlace(map, a, images_.get(a), b, batch[i - start]))
             vouched.push_back({e, *score});
           continue;
         }

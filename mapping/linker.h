@@ -54,8 +54,10 @@ class PlaceCheck {
  public:
   virtual ~PlaceCheck() = default;
   // How strongly the two images show one place (higher: more alike); nullopt when they do not.
-  virtual std::optional<double> samePlace(const MapNode& from, const cv::Mat& from_image,
-                                          const MapNode& to, const cv::Mat& to_image) = 0;
+  // `map` holds both nodes (a check may look at their neighbours).
+  virtual std::optional<double> samePlace(const TopoMap& map, const MapNode& from,
+                                          const cv::Mat& from_image, const MapNode& to,
+                                          const cv::Mat& to_image) = 0;
 };
 
 // Adds directed "linked" edges between nodes of the same or different traversals where the

@@ -37,8 +37,8 @@ TEST(Linker, LinksTwoTraversalsOfTheSameCorridorBothWaysWhereClose) {
 class SamePixelPlace : public PlaceCheck {
  public:
   // Neighbours one grid step apart share the view too, less strongly.
-  std::optional<double> samePlace(const MapNode&, const cv::Mat& a, const MapNode&,
-                                  const cv::Mat& b) override {
+  std::optional<double> samePlace(const TopoMap&, const MapNode&, const cv::Mat& a,
+                                  const MapNode&, const cv::Mat& b) override {
     ++asked;
     const Place p = placeOf(a), q = placeOf(b);
     if (p.y != q.y || p.heading != q.heading || std::abs(p.x - q.x) > 1) return std::nullopt;

@@ -2,6 +2,7 @@
 // poseLinks() giving both directions of each link one pose: simulator renderings of one place
 // taught twice, the second time from a known offset and in another odometry frame.
 #include "policy/link_pose.h"
+#include "policy/view_place_check.h"
 
 #include <gtest/gtest.h>
 
@@ -102,6 +103,27 @@ TEST(LinkPose, EveryLinkBetweenTraversalsGetsOnePoseBothWays) {
   const LinkPoseReport none = poseLinks(t.map, blind);
   EXPECT_EQ(none.unknown, 1u);
   EXPECT_FALSE(t.map.edge(0, 2).pose);
+}
+
+TEST(LinkPose, APlaceSeenFromFartherBackIsLinkedWhereItsPoseCanBeMeasured) {
+  Taught t;
+  ASSERT_TRUE(t.a_pose);
+  // The second traversal passed 0.6 m behind: the same view, the scene smaller than a link of
+  // one pose allows.
+  t.build(Pose2(-0.6, 0.1, 3 * kDeg));
+  const std::map<int, CameraConfig> cameras = {{0, Taught::camera()}, {1, Taught::camera()}};
+  const MapNode& a = t.map.node(0);
+  const MapNode& b = t.map.node(2);
+  ViewPlaceCheck one_pose(cameras);
+  EXPECT_FALSE(one_pose.samePlace(t.map, a, t.images.get(a), b, t.images.get(b)));
+  ParallaxLinkPose poser(t.images, cameras);
+  ViewPlaceCheck posed(cameras, {}, &poser);
+  EXPECT_TRUE(posed.samePlace(t.map, a, t.images.get(a), b, t.images.get(b)));
+  // Measured, but farther than a link may join.
+  ViewLinkOptions near;
+  near.max_posed_offset = 0.5;
+  ViewPlaceCheck strict(cameras, near, &poser);
+  EXPECT_FALSE(strict.samePlace(t.map, a, t.images.get(a), b, t.images.get(b)));
 }
 
 }  // namespace
