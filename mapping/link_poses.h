@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <optional>
 
 #include "mapping/map_edge.h"
@@ -29,5 +30,11 @@ struct LinkPoseReport {
 // uncertainty), so that the taught path crosses a link the same way in both. Edges that have a
 // pose keep it (a person's or an earlier run's); with `redo`, every such edge is estimated again.
 LinkPoseReport poseLinks(TopoMap& map, LinkPoseEstimator& estimator, bool redo = false);
+
+// Each traversal's odometry frame in one common frame, joined through the posed edges between
+// traversals (breadth first from the lowest traversal id of each group): odometry o of a node of
+// traversal t is at alignment[t] * o. Traversals no posed edge reaches (or without odometry at
+// the edge's nodes) are left out: their odometry stands alone.
+std::map<int, Pose2> traversalAlignment(const TopoMap& map);
 
 }  // namespace gnm

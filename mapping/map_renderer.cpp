@@ -6,6 +6,8 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
+#include "mapping/link_poses.h"
+
 namespace gnm {
 namespace {
 
@@ -30,15 +32,22 @@ cv::Scalar distanceColour(double d, double max_d) {
 }  // namespace
 
 cv::Mat renderMap(const TopoMap& map, NodeImages& images, const MapRenderOptions& options) {
-  // World positions: odometry, or a row per traversal for nodes without it.
+  // World positions: odometry (traversals joined by posed links drawn in one frame), or a row
+  // per traversal for nodes without it.
   std::map<NodeId, cv::Point2d> world;
   double row_spacing = 1.0;
+  const std::map<int, Pose2> aligned = traversalAlignment(map);
   for (int t : map.traversals()) {
     const auto order = map.traversalNodes(t);
+    const auto frame = aligned.find(t);
     for (std::size_t i = 0; i < order.size(); ++i) {
       const MapNode& n = map.node(order[i]);
-      world[n.id] = n.odometry ? cv::Point2d(n.odometry->x(), n.odometry->y())
-                               : cv::Point2d(static_cast<double>(i), -row_spacing * 3 * t);
+      if (n.odometry) {
+        const Pose2 p = frame == aligned.end() ? *n.odometry : frame->second * *n.odometry;
+        world[n.id] = cv::Point2d(p.x(), p.y());
+      } else {
+        world[n.id] = cv::Point2d(static_cast<double>(i), -row_spacing * 3 * t);
+      }
     }
   }
   double min_x = 0, max_x = 1, min_y = 0, max_y = 1;

@@ -17,7 +17,8 @@ struct MapRenderOptions {
 // from a bare topomap, in a row per traversal), directed edges coloured by predicted distance
 // (a colour bar gives the scale; linked and manual edges are drawn thicker than temporal ones),
 // nodes coloured by traversal, names written beside their nodes, and thumbnails of the captured
-// images joined to their nodes. Each traversal's odometry is drawn in its own frame, as recorded.
+// images joined to their nodes. Traversals joined by links with a pose (map link) are drawn in
+// one frame through those poses (traversalAlignment); the others in their own, as recorded.
 cv::Mat renderMap(const TopoMap& map, NodeImages& images, const MapRenderOptions& options = {});
 
 }  // namespace gnm
