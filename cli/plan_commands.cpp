@@ -70,7 +70,14 @@ void registerPlanCommands(CLI::App& app, CommandContext& ctx) {
           for (const auto& e : path->edges) {
             j.beginObject().field("from", static_cast<long long>(e.from));
             j.field("to", static_cast<long long>(e.to)).field("distance", e.distance);
-            j.field("kind", toString(e.kind)).field("model", e.model).endObject();
+            j.field("kind", toString(e.kind)).field("model", e.model);
+            if (e.pose) {
+              const Pose2& p = e.pose->to_in_from;
+              j.key("pose").beginObject().field("x", p.x()).field("y", p.y());
+              j.field("yaw", p.yaw()).field("sd_xy", e.pose->sd_xy);
+              j.field("sd_yaw", e.pose->sd_yaw).endObject();
+            }
+            j.endObject();
           }
           j.endArray();
         }

@@ -30,6 +30,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
+find_package(spdlog REQUIRED)
 
 # The parsers, as small libraries of just the sources they need.
 add_library(fuzz_core STATIC ${GNM_ROOT}/core/config_node.cpp ${GNM_ROOT}/core/errors.cpp
@@ -51,7 +52,7 @@ file(GLOB mapping_sources ${GNM_ROOT}/mapping/map_store.cpp ${GNM_ROOT}/mapping/
      ${GNM_ROOT}/mapping/map_checker.cpp ${GNM_ROOT}/mapping/sqlite_db.cpp
      ${GNM_ROOT}/mapping/sqlite_statement.cpp ${GNM_ROOT}/mapping/topo_map.cpp)
 add_library(fuzz_mapping STATIC ${mapping_sources})
-target_link_libraries(fuzz_mapping PUBLIC fuzz_core SQLite::SQLite3 ${OpenCV_LIBS})
+target_link_libraries(fuzz_mapping PUBLIC fuzz_core SQLite::SQLite3 ${OpenCV_LIBS} spdlog::spdlog)
 
 function(gnm_fuzz_target NAME)
   add_executable(fuzz_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/${NAME}_fuzz.cpp)

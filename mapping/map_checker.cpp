@@ -108,12 +108,23 @@ std::string salvageDatabase(const fs::path& dir, Quarantine& quarantine) {
     SqliteDb dst(fresh, SqliteDb::Access::kCreate);
     dst.exec(MapStore::schemaSql());
     dst.exec("BEGIN");
+    // A format-1 database has no edge pose columns: its edges are read without (pose NULL).
+    std::vector<const char*> edge_columns = {"source", "target", "distance", "kind", "model"};
+    {
+      sqlite3_stmt* probe = nullptr;
+      if (sqlite3_prepare_v2(src.handle(),
+                             "SELECT pose_x, pose_y, pose_yaw, pose_sd_xy, pose_sd_yaw FROM edges",
+                             -1, &probe, nullptr) == SQLITE_OK)
+        edge_columns.insert(edge_columns.end(),
+                            {"pose_x", "pose_y", "pose_yaw", "pose_sd_xy", "pose_sd_yaw"});
+      sqlite3_finalize(probe);
+    }
     const std::pair<const char*, std::vector<const char*>> tables[] = {
         {"metadata", {"key", "value"}},
         {"traversals", {"id", "robot", "started", "source"}},
         {"nodes", {"id", "image", "x", "y", "yaw", "time", "traversal", "name"}},
         {"tags", {"node", "tag"}},
-        {"edges", {"source", "target", "distance", "kind", "model"}},
+        {"edges", edge_columns},
         {"embeddings", {"node", "model", "vector"}}};
     for (const auto& [table, columns] : tables) {
       std::string cols, marks;
@@ -167,6 +178,12 @@ std::string salvageDatabase(const fs::path& dir, Quarantine& quarantine) {
         {"revision", "0"}};
     for (const auto& [k, v] : defaults) put.bind(1, std::string(k)).bind(2, v).run();
     dst.exec("UPDATE metadata SET value = CAST(value AS INTEGER) + 1 WHERE key = 'revision'");
+    // The rebuilt file has this gnm's schema, whatever format the damaged one was.
+    SqliteStatement format(dst,
+                           "UPDATE metadata SET value = ? WHERE key = 'format_version' AND "
+                           "CAST(value AS INTEGER) < ?");
+    format.bind(1, std::to_string(MapStore::kFormatVersion)).bind(2, MapStore::kFormatVersion);
+    format.run();
     for (const char* t : {"tags", "embeddings"})
       dst.exec(std::string("DELETE FROM ") + t + " WHERE node NOT IN (SELECT id FROM nodes)");
     dst.exec(

@@ -52,6 +52,12 @@ std::string edgeLine(const MapEdge& e) {
   s << e.from << " -> " << e.to << "  " << std::fixed << std::setprecision(2) << e.distance << "  "
     << toString(e.kind);
   if (!e.model.empty()) s << "  " << e.model;
+  if (e.pose) {
+    // Where `to` stands in `from`'s frame (x,y,yaw as a node's odometry), then its sd.
+    const Pose2& p = e.pose->to_in_from;
+    s << "  pose " << p.x() << "," << p.y() << "," << p.yaw() << " sd " << e.pose->sd_xy << ","
+      << e.pose->sd_yaw;
+  }
   return s.str();
 }
 

@@ -1,6 +1,7 @@
 #include "mapping/map_store.h"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Format 2. The edges' pose_* columns: see kEdgePoseColumns.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE metadata (
   key   TEXT PRIMARY KEY,
@@ -59,6 +61,15 @@ CREATE TABLE edges (
   distance REAL NOT NULL CHECK (distance >= 0),
   kind     TEXT NOT NULL CHECK (kind IN ('temporal', 'linked', 'manual')),
   model    TEXT NOT NULL DEFAULT '',
+  pose_x      REAL,
+  pose_y      REAL,
+  pose_yaw    REAL,
+  pose_sd_xy  REAL,
+  pose_sd_yaw REAL CHECK ((pose_x IS NULL) = (pose_y IS NULL)
+                          AND (pose_x IS NULL) = (pose_yaw IS NULL)
+                          AND (pose_x IS NULL) = (pose_sd_xy IS NULL)
+                          AND (pose_x IS NULL) = (pose_sd_yaw IS NULL)
+                          AND pose_sd_xy >= 0 AND pose_sd_yaw >= 0),
   PRIMARY KEY (source, target),
   CHECK (source <> target)
 ) WITHOUT ROWID;
@@ -70,6 +81,24 @@ CREATE TABLE embeddings (
   PRIMARY KEY (node, model)
 ) WITHOUT ROWID;
 )sql";
+
+// Format 2's edge pose (MapEdge::pose: x, y, yaw of `target` in `source`'s frame, then the
+// standard deviations), each column as kSchema declares it, in its order. All NULL where the pose
+// is not known. A format-1 map gains them by ALTER TABLE ADD COLUMN, which cannot add a table
+// constraint: hence the all-or-none CHECK sits on the last column, in kSchema too, so an upgraded
+// map and a new one have the same columns and constraints.
+constexpr std::pair<const char*, const char*> kEdgePoseColumns[] = {
+    {"pose_x", "REAL"},
+    {"pose_y", "REAL"},
+    {"pose_yaw", "REAL"},
+    {"pose_sd_xy", "REAL"},
+    {"pose_sd_yaw",
+     "REAL CHECK ((pose_x IS NULL) = (pose_y IS NULL) AND (pose_x IS NULL) = (pose_yaw IS NULL) "
+     "AND (pose_x IS NULL) = (pose_sd_xy IS NULL) AND (pose_x IS NULL) = (pose_sd_yaw IS NULL) "
+     "AND pose_sd_xy >= 0 AND pose_sd_yaw >= 0)"}};
+constexpr const char* kInsertEdge =
+    "INSERT INTO edges (source, target, distance, kind, model, pose_x, pose_y, pose_yaw, "
+    "pose_sd_xy, pose_sd_yaw) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
 
 // Where an allocated name is taken by a file no row refers to (a frame a killed recorder wrote
 // but never committed), the new image gets a suffixed name instead; this many are tried.
@@ -152,6 +181,32 @@ std::vector<unsigned char> encodePng(const cv::Mat& image) {
   std::vector<unsigned char> png;
   if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode a PNG");
   return png;
+}
+
+// Binds an edge to kInsertEdge's parameters; `to` replaces edge.to (appendNode's new node).
+void bindEdge(SqliteStatement& q, const MapEdge& e, NodeId to) {
+  q.bind(1, e.from).bind(2, to).bind(3, e.distance).bind(4, toString(e.kind)).bind(5, e.model);
+  if (e.pose) {
+    q.bind(6, e.pose->to_in_from.x()).bind(7, e.pose->to_in_from.y());
+    q.bind(8, e.pose->to_in_from.yaw()).bind(9, e.pose->sd_xy).bind(10, e.pose->sd_yaw);
+  }
+}
+
+// The names of a table's columns.
+std::set<std::string> tableColumns(SqliteDb& db, const std::string& table) {
+  std::set<std::string> names;
+  SqliteStatement q(db, "SELECT name FROM pragma_table_info('" + table + "')");
+  while (q.step()) names.insert(q.text(0));
+  return names;
+}
+
+// Whether the edges table has format 2's pose columns (a format-1 map opened for reading has
+// not: it is upgraded only when opened for writing).
+bool hasEdgePose(SqliteDb& db) {
+  const std::set<std::string> have = tableColumns(db, "edges");
+  for (const auto& [name, type] : kEdgePoseColumns)
+    if (!have.count(name)) return false;
+  return true;
 }
 
 void configureConnection(SqliteDb& db, bool write) {
@@ -333,8 +388,33 @@ MapStore MapStore::openLocked(const fs::path& dir, OpenOptions options,
     store.readMetadata();
   }
   if (options.quick_check) store.quickCheck();
+  // Only a store that can write upgrades; a reader reads the older format as it is.
+  if (write && !store.db_->readOnly() && store.metadata_.format_version < kFormatVersion)
+    store.upgradeFormat();
   if (options.verify_images) store.verifyImages();
   return store;
+}
+
+void MapStore::upgradeFormat() {
+  const int from = metadata_.format_version;
+  {
+    SqliteDb::Transaction tx(*db_);
+    // Format 1 -> 2: the edges' pose columns, NULL (unknown) for every edge there is. Only the
+    // missing ones are added, so a half-made upgrade (or a rebuilt database whose metadata still
+    // says 1) completes.
+    const std::set<std::string> have = tableColumns(*db_, "edges");
+    for (const auto& [name, type] : kEdgePoseColumns)
+      if (!have.count(name))
+        db_->exec(std::string("ALTER TABLE edges ADD COLUMN ") + name + " " + type);
+    writeMetaValue("format_version", std::to_string(kFormatVersion));
+    bumpRevision();
+    tx.commit();
+  }
+  metadata_.format_version = kFormatVersion;
+  spdlog::info(
+      "{}: upgraded the map from format {} -> {} (edges can carry a relative pose); gnm "
+      "older than this one cannot read it any more",
+      (dir_ / kDatabaseFile).string(), from, kFormatVersion);
 }
 
 void MapStore::quickCheck() const {
@@ -467,7 +547,11 @@ TopoMap MapStore::load() {
       const NodeId id = tags.int64(0);
       if (map.hasNode(id)) map.addTag(id, tags.text(1));
     }
-    SqliteStatement edges(*db_, "SELECT source, target, distance, kind, model FROM edges");
+    const bool posed = hasEdgePose(*db_);
+    SqliteStatement edges(*db_,
+                          std::string("SELECT source, target, distance, kind, model") +
+                              (posed ? ", pose_x, pose_y, pose_yaw, pose_sd_xy, pose_sd_yaw" : "") +
+                              " FROM edges");
     while (edges.step()) {
       MapEdge e;
       e.from = edges.int64(0);
@@ -479,6 +563,9 @@ TopoMap MapStore::load() {
       e.distance = edges.real(2);
       e.kind = edgeKindFromString(edges.text(3));
       e.model = edges.text(4);
+      if (posed && !edges.isNull(5))
+        e.pose = EdgePose{Pose2(edges.real(5), edges.real(6), edges.real(7)), edges.real(8),
+                          edges.real(9)};
       map.addEdge(e);
     }
   } catch (...) {
@@ -577,10 +664,9 @@ NodeId MapStore::appendNode(MapNode node, const cv::Mat& image,
     SqliteStatement tag(*db_, "INSERT OR IGNORE INTO tags (node, tag) VALUES (?, ?)");
     for (const auto& t : node.tags) tag.bind(1, node.id).bind(2, t).run();
     if (edge_in) {
-      SqliteStatement e(
-          *db_, "INSERT INTO edges (source, target, distance, kind, model) VALUES (?, ?, ?, ?, ?)");
-      e.bind(1, edge_in->from).bind(2, node.id).bind(3, edge_in->distance);
-      e.bind(4, toString(edge_in->kind)).bind(5, edge_in->model).run();
+      SqliteStatement e(*db_, kInsertEdge);
+      bindEdge(e, *edge_in, node.id);
+      e.run();
     }
     writeMetaValue(kNextNodeIdKey, std::to_string(node.id + 1));
     bumpRevision();
@@ -638,11 +724,10 @@ void MapStore::save(const TopoMap& map) {
       up.run();
       for (const auto& t : n.tags) tag.bind(1, id).bind(2, t).run();
     }
-    SqliteStatement edge(
-        *db_, "INSERT INTO edges (source, target, distance, kind, model) VALUES (?, ?, ?, ?, ?)");
+    SqliteStatement edge(*db_, kInsertEdge);
     for (const auto& [key, e] : map.edges()) {
-      edge.bind(1, e.from).bind(2, e.to).bind(3, e.distance).bind(4, toString(e.kind));
-      edge.bind(5, e.model).run();
+      bindEdge(edge, e, e.to);
+      edge.run();
     }
     // Traversals the map uses but the table lacks (nodes built in memory) get a row.
     SqliteStatement trav(*db_,

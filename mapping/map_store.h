@@ -58,7 +58,10 @@ struct TraversalInfo {
 // a newer format version) are InputError naming the file.
 class MapStore {
  public:
-  static constexpr int kFormatVersion = 1;
+  // 2: edges carry an optional relative pose (MapEdge::pose). Opening a format-1 map for writing
+  // upgrades it in place, in one transaction (its edges get no pose); opening it for reading
+  // reads it as it is.
+  static constexpr int kFormatVersion = 2;
   static constexpr const char* kDatabaseFile = "graph.sqlite";
   static constexpr const char* kImagesDir = "images";
 
@@ -141,6 +144,8 @@ class MapStore {
   void quickCheck() const;
   static std::size_t clearUnfinishedLocked(const std::filesystem::path& dir);
   void readMetadata();
+  // Brings an older format up to kFormatVersion in one write transaction and says so (log).
+  void upgradeFormat();
   void writeMetaValue(const std::string& key, const std::string& value);
   void bumpRevision();
   void verifyImages() const;

@@ -24,18 +24,21 @@ namespace {
 // planner never samples the space).
 constexpr double kSpaceBound = 1e7;
 
-// A PlannerData edge that remembers what kind of map edge it stands for and which model scored
-// it (an index into the planner's model names), so a planned path reports them.
+// A PlannerData edge that remembers what kind of map edge it stands for, which model scored it
+// (an index into the planner's model names) and its pose, so a planned path reports them.
 class MapPlannerEdge : public ob::PlannerDataEdge {
  public:
-  MapPlannerEdge(EdgeKind kind, int model) : kind_(kind), model_(model) {}
+  MapPlannerEdge(EdgeKind kind, int model, std::optional<EdgePose> pose)
+      : kind_(kind), model_(model), pose_(pose) {}
   ob::PlannerDataEdge* clone() const override { return new MapPlannerEdge(*this); }
   EdgeKind kind() const { return kind_; }
   int model() const { return model_; }
+  const std::optional<EdgePose>& pose() const { return pose_; }
 
  private:
   EdgeKind kind_;
   int model_;
+  std::optional<EdgePose> pose_;
 };
 
 struct ReachedGoal {};
@@ -122,10 +125,10 @@ struct Planner::Impl {
     if (data->edgeExists(a, b)) {
       data->setEdgeWeight(a, b, cost);
       auto& stored = static_cast<MapPlannerEdge&>(data->getEdge(a, b));
-      stored = MapPlannerEdge(e.kind, modelId(e.model));
+      stored = MapPlannerEdge(e.kind, modelId(e.model), e.pose);
       return;
     }
-    data->addEdge(a, b, MapPlannerEdge(e.kind, modelId(e.model)), cost);
+    data->addEdge(a, b, MapPlannerEdge(e.kind, modelId(e.model), e.pose), cost);
   }
 
   // Dijkstra from `source`; stops early when `goal` is settled (goal = -1: never).
@@ -186,7 +189,7 @@ std::optional<PlannedPath> Planner::plan(NodeId from, NodeId to) const {
     const auto& stored = static_cast<const MapPlannerEdge&>(
         static_cast<const ob::PlannerData&>(*impl_->data).getEdge(a, b));
     path.edges.push_back(MapEdge{impl_->id_at[a], impl_->id_at[b], w.value(), stored.kind(),
-                                 impl_->models[stored.model()]});
+                                 impl_->models[stored.model()], stored.pose()});
   }
   path.cost = dist[t].value();
   return path;

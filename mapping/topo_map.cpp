@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -17,6 +18,18 @@ bool allDigits(const std::string& s) {
 
 bool hasSpace(const std::string& s) {
   return std::any_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
+}
+
+// A pose the map can keep: finite numbers (the database would store a NaN as NULL) and
+// standard deviations >= 0.
+void checkEdgePose(const MapEdge& edge) {
+  if (!edge.pose) return;
+  const EdgePose& p = *edge.pose;
+  if (!std::isfinite(p.to_in_from.x()) || !std::isfinite(p.to_in_from.y()) ||
+      !std::isfinite(p.to_in_from.yaw()) || !(p.sd_xy >= 0.0 && std::isfinite(p.sd_xy)) ||
+      !(p.sd_yaw >= 0.0 && std::isfinite(p.sd_yaw)))
+    throw InputError("edge " + std::to_string(edge.from) + " -> " + std::to_string(edge.to) +
+                     ": the pose must be finite numbers with standard deviations >= 0");
 }
 
 }  // namespace
@@ -162,6 +175,7 @@ bool TopoMap::addEdge(const MapEdge& edge) {
   if (!(edge.distance >= 0.0))
     throw InputError("edge " + std::to_string(edge.from) + " -> " + std::to_string(edge.to) +
                      ": distance must be a number >= 0");
+  checkEdgePose(edge);
   if (hasEdge(edge.from, edge.to)) return false;
   edges_.emplace(EdgeKey{edge.from, edge.to}, edge);
   in_.insert({edge.to, edge.from});
@@ -171,6 +185,7 @@ bool TopoMap::addEdge(const MapEdge& edge) {
 void TopoMap::setEdge(const MapEdge& edge) {
   if (hasEdge(edge.from, edge.to)) {
     if (!(edge.distance >= 0.0)) throw InputError("edge distance must be a number >= 0");
+    checkEdgePose(edge);
     edges_[{edge.from, edge.to}] = edge;
     return;
   }

@@ -44,9 +44,10 @@ class TopoMap {
 
   // ---- edges
   // Adds a directed edge between existing, distinct nodes; false (and nothing changes) when an
-  // edge from->to already exists. Throws InputError for a missing node or a self loop.
+  // edge from->to already exists. Throws InputError for a missing node, a self loop, a negative
+  // distance or a pose that is not finite (or has a negative standard deviation).
   bool addEdge(const MapEdge& edge);
-  // Adds or replaces the edge from->to.
+  // Adds or replaces the edge from->to (its pose too: an edge without one loses the old one).
   void setEdge(const MapEdge& edge);
   bool hasEdge(NodeId from, NodeId to) const { return edges_.count({from, to}) != 0; }
   const MapEdge* findEdge(NodeId from, NodeId to) const;

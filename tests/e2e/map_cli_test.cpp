@@ -127,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadMapCase{"newer_format",
                    [](const fs::path& m) {
                      SqliteDb db(m / "graph.sqlite", SqliteDb::Access::kReadWrite);
-                     db.exec("UPDATE metadata SET value = '2' WHERE key = 'format_version'");
+                     db.exec("UPDATE metadata SET value = '3' WHERE key = 'format_version'");
                    },
                    {"map", "info", "MAP"},
                    "newer than this gnm reads"},
@@ -159,6 +159,41 @@ INSTANTIATE_TEST_SUITE_P(
                    {"map", "check", "MAP"},
                    "corrupt"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// A map recorded by the format-1 gnm: read as it is, upgraded (one line said) by the first
+// command that opens it for writing; then an edge's pose shows in `plan --json` and the editor.
+TEST(MapCli, AFormat1MapIsUpgradedByAWriterAndEdgePosesShow) {
+  const auto map = tempDir("map_cli_format1") / "map";
+  fs::copy(sourcePath("tests/data/map_format1"), map, fs::copy_options::recursive);
+  RunResult r = runGnm({"map", "info", map.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "format      1 ")) << r.out;
+  EXPECT_FALSE(has(r.out, "upgraded")) << r.out;
+  r = runGnm({"map", "edit", map.string(), "-c", "info"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out, (map / "graph.sqlite").string() + ": upgraded the map from format 1 -> 2"))
+      << r.out;
+  r = runGnm({"map", "edit", map.string(), "-c", "info"});
+  EXPECT_FALSE(has(r.out, "upgraded")) << r.out;
+  r = runGnm({"map", "info", map.string(), "--json"});
+  EXPECT_TRUE(has(r.out, "\"format_version\":2")) << r.out;
+
+  {
+    SqliteDb db(map / "graph.sqlite", SqliteDb::Access::kReadWrite);
+    db.exec(
+        "UPDATE edges SET pose_x = 0.25, pose_y = 0.5, pose_yaw = -0.75, pose_sd_xy = 0.2, "
+        "pose_sd_yaw = 0.1 WHERE source = 1 AND target = 2");
+  }
+  r = runGnm({"plan", map.string(), "--from", "dock", "--to", "3", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(has(r.out,
+                  "\"kind\":\"manual\",\"model\":\"\",\"pose\":{\"x\":0.25,\"y\":0.5,"
+                  "\"yaw\":-0.75,\"sd_xy\":0.2,\"sd_yaw\":0.1}}"))
+      << r.out;
+  EXPECT_EQ(r.out.find("\"pose\""), r.out.rfind("\"pose\"")) << r.out;  // the other edges: none
+  r = runGnm({"map", "edit", map.string(), "-c", "list edges"});
+  EXPECT_TRUE(has(r.out, "1 -> 2  4.50  manual  pose 0.25,0.50,-0.75 sd 0.20,0.10")) << r.out;
+}
 
 TEST(MapCli, EditOnAMapWithoutWritePermissionIsRefused) {
   if (geteuid() == 0)
