@@ -35,7 +35,7 @@ struct MapEdge {
   double distance = 0.0;
   EdgeKind kind = EdgeKind::kTemporal;
   std::string model;
-  std::optional<EdgePose> pose;  // between traversals, where known (map format 2)
+  std::optional<EdgePose> pose = std::nullopt;  // between traversals, where known (map format 2)
 };
 
 }  // namespace gnm
