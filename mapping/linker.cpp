@@ -169,26 +169,23 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
     offer(v.edge.from, map.node(v.edge.to).traversal, v.edge.to, v.score);
     offer(v.edge.to, map.node(v.edge.from).traversal, v.edge.from, v.score);
   }
-  // And only where the model is silent: a node near which (kModelLinkHops along its traversal)
-  // the model already links the other traversal keeps the model's links alone.
+  // And only where the model is silent in that direction: a node near which (kModelLinkHops
+  // along its traversal) the model already leads to the other traversal (or is led to from it)
+  // keeps the model's links alone. A link one way leaves the other way open: plans need both.
   std::map<NodeId, std::pair<int, std::size_t>> position;  // node: traversal, index along it
   for (int t : map.traversals()) {
     const auto order = map.traversalNodes(t);
     for (std::size_t k = 0; k < order.size(); ++k) position[order[k]] = {t, k};
   }
-  auto modelLinked = [&](NodeId node, int other) {
+  // `out`: the model leads from near `node` to traversal `other`; else it leads from there to it.
+  auto modelLinked = [&](NodeId node, int other, bool out) {
     const auto [t, k] = position.at(node);
     const auto order = map.traversalNodes(t);
     const std::size_t lo = k >= kModelLinkHops ? k - kModelLinkHops : 0;
-    for (std::size_t j = lo; j < order.size() && j <= k + kModelLinkHops; ++j) {
-      auto links = [&](const std::vector<const MapEdge*>& edges, bool out) {
-        for (const MapEdge* e : edges)
-          if (e->kind == EdgeKind::kLinked && map.node(out ? e->to : e->from).traversal == other)
-            return true;
-        return false;
-      };
-      if (links(map.outEdges(order[j]), true) || links(map.inEdges(order[j]), false)) return true;
-    }
+    for (std::size_t j = lo; j < order.size() && j <= k + kModelLinkHops; ++j)
+      for (const MapEdge* e : out ? map.outEdges(order[j]) : map.inEdges(order[j]))
+        if (e->kind == EdgeKind::kLinked && map.node(out ? e->to : e->from).traversal == other)
+          return true;
     return false;
   };
   std::vector<MapEdge> chosen;
@@ -196,7 +193,8 @@ LinkReport Linker::link(TopoMap& map, NodeEmbeddings& embeddings, const Progress
     const NodeId a = v.edge.from, b = v.edge.to;
     if (best.at({a, map.node(b).traversal}).second != b) continue;
     if (best.at({b, map.node(a).traversal}).second != a) continue;
-    if (modelLinked(a, map.node(b).traversal) || modelLinked(b, map.node(a).traversal)) continue;
+    if (modelLinked(a, map.node(b).traversal, true) || modelLinked(b, map.node(a).traversal, false))
+      continue;
     chosen.push_back(v.edge);
   }
   for (const MapEdge& e : chosen) {

@@ -73,6 +73,23 @@ TEST(Linker, APlaceCheckLinksTraversalsTheModelScoresOverTheThreshold) {
     for (const MapEdge* e : f.map.outEdges(id)) EXPECT_EQ(f.map.node(e->to).traversal, 2);
 }
 
+TEST(Linker, AModelLinkOneWayLeavesTheOtherWayToThePlaceCheck) {
+  FakeMap f;
+  const auto a = f.addTraversal(eastward(0, 0, 8));
+  const auto b = f.addTraversal(eastward(0, 0, 8));
+  // The model linked a -> b at one place, and never b -> a.
+  f.map.addEdge({a[3], b[3], 1.0, EdgeKind::kLinked, "fake"});
+  FakeDistanceModel model;
+  model.noise = 5.0f;
+  NodeEmbeddings emb(model, f.map, f.images);
+  SamePixelPlace place;
+  Linker(model, f.images, LinkerOptions{}, &place).link(f.map, emb);
+  // Near a[3] the model already leads to b: no more of that direction there...
+  EXPECT_FALSE(f.map.hasEdge(a[4], b[4]));
+  // ...but nothing leads back, so the place check's corresponding pair does.
+  EXPECT_TRUE(f.map.hasEdge(b[3], a[3]));
+}
+
 TEST(Linker, CrossingTraversalsAreLinkedOnlyWhereThePredictionIsShort) {
   FakeMap f;
   const auto east = f.addTraversal(eastward(0, 10, 20));
