@@ -71,6 +71,10 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
   collect->add_option("--recovery-weight", o->recovery_weight,
                       "Sampling weight of the <robot>_recovery datasets in data_config.yaml")
       ->capture_default_str();
+  collect
+      ->add_option("--recovery-seconds", o->recovery_seconds,
+                   "Seconds the expert drives from each branch's state")
+      ->capture_default_str();
   collect->add_option("--policy", *policy,
                       "DAgger: a model bundle (MODEL.yaml) that drives each drive's route itself; "
                       "the --recovery N branches start at states it reached (<robot>_dagger)");

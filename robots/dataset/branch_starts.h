@@ -34,7 +34,6 @@ struct BranchStart {
 constexpr int kBranchContextFrames = 6;  // the current frame and the training's 5 of context
 constexpr double kRecoveryMaxHeadingDeg = 90;
 constexpr double kRecoveryMaxLateral = 1.0;  // m
-constexpr double kRecoverySeconds = 8.0;     // of the expert's drive after the branch's state
 
 // Draws branch j of `branches` along a route: a place in the j-th equal stretch of it, and a
 // state off the route there (turned, shifted, stopped or slowed; see CollectOptions::recovery)

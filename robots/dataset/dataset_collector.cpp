@@ -231,7 +231,7 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
     path.waypoints = std::move(*back);
     sim_options.start = recovery->state;
     sim_options.seed = mix(job.seed, job.branch);
-    max_seconds = kRecoverySeconds;
+    max_seconds = o.recovery_seconds;
   }
   sim_options.realtime = false;
   sim_options.render.threads = 2;
@@ -364,6 +364,8 @@ void DatasetCollector::validate() {
   if (options_.learner && options_.recovery < 1)
     throw InputError("--policy: give --recovery N, the states of each drive the model's own drive "
                      "hands to the expert");
+  if (!(options_.recovery_seconds > 0) || !std::isfinite(options_.recovery_seconds))
+    throw InputError("--recovery-seconds: expected a positive number of seconds");
   if (!(options_.recovery_weight > 0) || !std::isfinite(options_.recovery_weight))
     throw InputError("--recovery-weight: expected a positive sampling weight");
   for (char c : options_.dataset_suffix)

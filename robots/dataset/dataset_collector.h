@@ -63,7 +63,7 @@ struct CollectOptions {
   // kRecoveryMaxLateral sideways, stopped, or slowed), seen through a context rendered along the
   // motion that led there (the route's own past motion, moved rigidly to end in that state), and
   // then an expert that sees the world (pure pursuit on the route) drives back onto the route and
-  // along it for kRecoverySeconds. Their future waypoints and goals depend on the route, not on
+  // along it for recovery_seconds. Their future waypoints and goals depend on the route, not on
   // the past frames: the labels that teach a policy to turn toward its goal. Ground truth makes
   // the labels; nothing drives by it at run time. Same on-disk format as the drives.
   // The branches of a robot form their own dataset, <robot>_recovery, with the drives' sample
@@ -71,6 +71,10 @@ struct CollectOptions {
   // proportion to weight x observations).
   int recovery = 0;
   double recovery_weight = 1.0;
+  // The expert's drive from a branch's state. Training's action loss looks 2-10 samples ahead
+  // and its goals up to 20: a branch much longer than that adds samples of a robot already back
+  // on its route, diluting the states the branch is for.
+  double recovery_seconds = 4.0;
   // DAgger: with a learner, the branches start at states the learner reached driving the drive's
   // route itself (its own context, the frames it saw), not at drawn perturbations; they form
   // the dataset <robot>_dagger. One learner for every robot, used from this thread only.
