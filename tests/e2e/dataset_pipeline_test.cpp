@@ -125,10 +125,30 @@ TEST(DatasetPipeline, CollectsASecondViewFromAnotherCameraMountOfEachPose) {
 TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt) {
   const fs::path dir = tempDir("dataset_recovery");
   const fs::path data = dir / "data";
-  auto r = runGnm({"dataset", "collect", "--generate", "1", "--world-size", "10", "--robots",
-                   "vizbot", "--out", data.string(), "--trajectories", "2", "--length", "10",
-                   "--recovery", "6", "--recovery-weight", "2", "--recovery-seconds", "8",
-                   "--test-fraction", "0", "--seed", "5"});
+  auto r = runGnm({"dataset",
+                   "collect",
+                   "--generate",
+                   "1",
+                   "--world-size",
+                   "10",
+                   "--robots",
+                   "vizbot",
+                   "--out",
+                   data.string(),
+                   "--trajectories",
+                   "2",
+                   "--length",
+                   "10",
+                   "--recovery",
+                   "6",
+                   "--recovery-weight",
+                   "2",
+                   "--recovery-seconds",
+                   "8",
+                   "--test-fraction",
+                   "0",
+                   "--seed",
+                   "5"});
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("recovery branches"), std::string::npos) << r.out;
   // Each branch is a trajectory of the <robot>_recovery dataset, with the drives' spacing; its
@@ -144,7 +164,8 @@ TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt
       "assert branches['data_folder'] == 'vizbot', branches\n"
       "names = open(root + '/splits/vizbot_recovery/train/traj_names.txt').read().split()\n"
       "assert len(names) >= 6 and all(re.search('_r[0-9]+$', n) for n in names), names\n"
-      "assert not set(names) & set(open(root + '/splits/vizbot/train/traj_names.txt').read().split())\n"
+      "assert not set(names) & set(open(root + "
+      "'/splits/vizbot/train/traj_names.txt').read().split())\n"
       "turned = back = 0\n"
       "for n in names:\n"
       "    d = root + '/vizbot/' + n\n"
@@ -153,9 +174,11 @@ TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt
       "    yaw, xy = t['yaw'], t['position']\n"
       "    if side['ended'] == 'collision':\n"
       "        continue\n"
-      "    assert 5 + 8 * 4 - 2 <= len(yaw) <= 5 + 8 * 4 + 2, (n, len(yaw))  # lead-in, 8 s at 4 Hz\n"
+      "    assert 5 + 8 * 4 - 2 <= len(yaw) <= 5 + 8 * 4 + 2, (n, len(yaw))  # lead-in, 8 s at 4 "
+      "Hz\n"
       "    # The drive it branched from tracks the route (no steering noise here).\n"
-      "    route = pickle.load(open(root + '/vizbot/' + n.rsplit('_r', 1)[0] + '/traj_data.pkl', 'rb'))['position']\n"
+      "    route = pickle.load(open(root + '/vizbot/' + n.rsplit('_r', 1)[0] + '/traj_data.pkl', "
+      "'rb'))['position']\n"
       "    off = lambda p: min(math.dist(p, q) for q in route)\n"
       "    m = re.match(r'lateral ([-+.0-9]+) m', side['perturbation'])\n"
       "    if m:\n"
