@@ -190,6 +190,7 @@ void Navigator::reset() {
   driven_this_run_ = 0;
   approach_start_.reset();
   approach_start_yaw_ = 0;
+  approach_heading_offset_ = 0;
   looked_at_start_ = false;
 }
 
@@ -386,6 +387,10 @@ NavigatorStep Navigator::step(const Frame& frame) {
     if (!approach_start_) {
       approach_start_ = driven_this_run_;
       approach_start_yaw_ = frame.odometry.yaw();
+      // The photo's heading is known from its node's; the robot may face off the node's own
+      // heading at the end of the taught path (the tracker knows by how much).
+      const auto off = taught && path_.back() == goal_ ? tracker_.turnToEndHeading() : std::nullopt;
+      approach_heading_offset_ = off.value_or(0.0);
     }
     bool nothing_to_try = false;
     servo = servoWaypoints(frame.odometry.yaw() - approach_start_yaw_, nothing_to_try);
@@ -470,7 +475,7 @@ std::vector<NormalisedWaypoint> Navigator::servoWaypoints(double turned,
       nothing_to_try = true;
       return {};
     }
-    yaw = std::remainder(expected - turned, 2 * std::numbers::pi);
+    yaw = std::remainder(expected + approach_heading_offset_ - turned, 2 * std::numbers::pi);
     if (std::abs(yaw) < kAligned) {
       nothing_to_try = true;
       return {};

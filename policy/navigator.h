@@ -255,6 +255,9 @@ class Navigator {
   // driven_this_run_ when the final approach began (near the goal, its image not in view).
   std::optional<double> approach_start_;
   double approach_start_yaw_ = 0;  // odometry yaw then
+  // rad: the goal node's taught heading less the robot's then (the taught path's estimate; 0
+  // without one), added to the photo's turn from its node when the view gives nothing to steer by.
+  double approach_heading_offset_ = 0;
   bool looked_at_start_ = false;   // the first step's look for the goal in the frame was made
 };
 

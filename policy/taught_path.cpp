@@ -154,6 +154,11 @@ double TaughtPathTracker::project(std::size_t near) const {
   return std::isfinite(facing_d2) ? facing_arc : best_arc;
 }
 
+std::optional<double> TaughtPathTracker::turnToEndHeading() const {
+  if (!available_ || !pose_ || nodes_.empty()) return std::nullopt;
+  return wrapAngle(nodes_.back().yaw() - pose_->yaw());
+}
+
 Pose2 TaughtPathTracker::poseAt(double arc) const {
   if (arc <= 0 || nodes_.size() == 1) return nodes_.front();
   const auto it = std::lower_bound(arc_.begin(), arc_.end(), arc);

@@ -111,6 +111,9 @@ class TaughtPathTracker {
 
   // The robot's pose in the path frame (path[0]'s recorded pose at the origin), when tracking.
   std::optional<Pose2> pose() const { return pose_; }
+  // rad, + left: the turn from the robot's heading to the heading the path's last node was
+  // taught with, when tracking.
+  std::optional<double> turnToEndHeading() const;
 
  private:
   double speedAt(double arc) const;

@@ -373,6 +373,18 @@ TEST(TaughtPath, ALinkWithAPoseContinuesThroughIt) {
   EXPECT_NEAR(tracker.propose(5)->remaining, 1.2, 1e-9);  // 0.3 + 0.5 (the link) + 0.4
 }
 
+TEST(TaughtPath, SaysTheTurnThatFacesTheWayTheLastNodeWasTaught) {
+  TopoMap map = straightMap(3, 0);
+  TaughtPathTracker tracker(map, robot());
+  EXPECT_FALSE(tracker.turnToEndHeading()) << "not tracking yet";
+  tracker.setPath({0, 1, 2});
+  tracker.predict(1, Pose2());
+  ASSERT_TRUE(tracker.turnToEndHeading());
+  EXPECT_NEAR(*tracker.turnToEndHeading(), 0.0, 1e-9);
+  tracker.predict(1, Pose2(0, 0, 0.3));  // the robot turned 0.3 rad left by odometry
+  EXPECT_NEAR(*tracker.turnToEndHeading(), -0.3, 1e-9);
+}
+
 TEST(TaughtPath, AWeakEstimateLeansLessAndNeverReanchors) {
   // The robot drives 1 m with the localiser in step, then the localiser claims a node 2 m on.
   auto after = [](bool weak) {
