@@ -742,9 +742,9 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         embeddings.preload(store.loadEmbeddings(model->name()));
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("link");
-        ParallaxLinkPose poser(images, traversalCameras(store));
-        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : traversalCameras(store),
-                             {}, &poser);
+        const auto cameras = traversalCameras(store);
+        ParallaxLinkPose poser(images, cameras);
+        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : cameras, {}, &poser);
         const LinkReport r = Linker(*model, images, *opt, &place)
                                  .link(map, embeddings,
                                        [&](const std::string& stage, std::size_t done,

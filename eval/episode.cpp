@@ -130,8 +130,9 @@ MapBuild buildGnmMap(const fs::path& chain_dir, const fs::path& out_dir, GnmMode
   store.save(map);
   map = store.load();
   NodeEmbeddings embeddings(model, map, images);
-  ParallaxLinkPose poser(images, traversalCameras(store));
-  ViewPlaceCheck place(traversalCameras(store), {}, &poser);
+  const auto cameras = traversalCameras(store);
+  ParallaxLinkPose poser(images, cameras);
+  ViewPlaceCheck place(cameras, {}, &poser);
   b.links = Linker(model, images, {}, &place).link(map, embeddings).added.size();
   b.posed_links = poseLinks(map, poser).posed;
   store.save(map);

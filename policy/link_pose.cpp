@@ -26,10 +26,13 @@ ParallaxLinkPose::ParallaxLinkPose(NodeImages& images, std::map<int, CameraConfi
 ParallaxLinkPose::~ParallaxLinkPose() = default;
 
 std::optional<EdgePose> ParallaxLinkPose::estimate(const TopoMap& map, NodeId from, NodeId to) {
-  if (auto pose = oneWay(map, from, to)) return pose;
-  if (auto back = oneWay(map, to, from))
-    return EdgePose{back->to_in_from.inverse(), back->sd_xy, back->sd_yaw};
-  return std::nullopt;
+  if (const auto it = answers_.find({from, to}); it != answers_.end()) return it->second;
+  std::optional<EdgePose> pose = oneWay(map, from, to);
+  if (!pose)
+    if (const auto back = oneWay(map, to, from))
+      pose = EdgePose{back->to_in_from.inverse(), back->sd_xy, back->sd_yaw};
+  answers_[{from, to}] = pose;
+  return pose;
 }
 
 std::optional<EdgePose> ParallaxLinkPose::oneWay(const TopoMap& map, NodeId from, NodeId to) {

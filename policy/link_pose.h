@@ -34,6 +34,9 @@ class ParallaxLinkPose : public LinkPoseEstimator {
   std::map<int, CameraConfig> cameras_;
   ParallaxPoseOptions options_;
   std::map<int, std::unique_ptr<FeatureMatcher>> matchers_;  // by traversal
+  // Answers so far, by (from, to): the place check and poseLinks() ask for the same pairs, and
+  // a map's images do not change while it is linked.
+  std::map<std::pair<NodeId, NodeId>, std::optional<EdgePose>> answers_;
 };
 
 }  // namespace gnm

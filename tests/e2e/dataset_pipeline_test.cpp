@@ -20,6 +20,18 @@ int countLines(const fs::path& p) {
   return n;
 }
 
+// A collection with one bad flag: exit 2 naming `needle`, before any robot drives.
+void expectRefusedBeforeDriving(const fs::path& out, std::vector<std::string> flags,
+                                const std::string& needle) {
+  std::vector<std::string> args = {"dataset",  "collect", "--generate", "1",
+                                   "--robots", "vizbot",  "--out",      out.string()};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const auto r = runGnm(args);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find(needle), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "vizbot"));
+}
+
 // Runs a Python check script (written to dir/check.py) on the dataset folder.
 RunResult checkDataset(const fs::path& dir, const std::string& script, const fs::path& data) {
   writeFile(dir / "check.py", script);
@@ -112,11 +124,7 @@ TEST(DatasetPipeline, CollectsASecondViewFromAnotherCameraMountOfEachPose) {
   r = checkDataset(dir, check, data);
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
-  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
-              (dir / "bad").string(), "--mount-jitter", "-0.1,10,8"});
-  EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("--mount-jitter"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(dir / "bad" / "vizbot"));
+  expectRefusedBeforeDriving(dir / "bad", {"--mount-jitter", "-0.1,10,8"}, "--mount-jitter");
   r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
               (dir / "bad2").string(), "--mount-jitter", "0.1,10"});
   EXPECT_EQ(r.exit_code, 2) << r.out;
@@ -196,11 +204,7 @@ TEST(DatasetPipeline, RecoveryBranchesStartOffTheRouteAndTheirLabelsTurnBackToIt
   r = checkDataset(dir, check, data);
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
-  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
-              (dir / "bad").string(), "--recovery", "-1"});
-  EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("--recovery"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(dir / "bad" / "vizbot"));
+  expectRefusedBeforeDriving(dir / "bad", {"--recovery", "-1"}, "--recovery");
 }
 
 TEST(DatasetPipeline, DaggerBranchesStartWhereTheModelDroveAndTheExpertLabelsThem) {
@@ -233,15 +237,10 @@ TEST(DatasetPipeline, DaggerBranchesStartWhereTheModelDroveAndTheExpertLabelsThe
   r = checkDataset(dir, check, data);
   EXPECT_EQ(r.exit_code, 0) << r.out;
 
-  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
-              (dir / "bad").string(), "--policy", model});
-  EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("--recovery"), std::string::npos) << r.out;
-  r = runGnm({"dataset", "collect", "--generate", "1", "--robots", "vizbot", "--out",
-              (dir / "bad2").string(), "--policy", (dir / "no_such.yaml").string(), "--recovery",
-              "2"});
-  EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("no_such.yaml"), std::string::npos) << r.out;
+  expectRefusedBeforeDriving(dir / "bad", {"--policy", model}, "--recovery");
+  expectRefusedBeforeDriving(dir / "bad2",
+                             {"--policy", (dir / "no_such.yaml").string(), "--recovery", "2"},
+                             "no_such.yaml");
 }
 
 TEST(DatasetPipeline, CollectRefusesBadWorldsAndRobotsBeforeDriving) {

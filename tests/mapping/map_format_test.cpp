@@ -17,6 +17,7 @@
 #include "mapping/planner.h"
 #include "mapping/sqlite_db.h"
 #include "mapping/sqlite_statement.h"
+#include "tests/mapping/damaged_database.h"
 #include "tests/mapping/fake_distance_model.h"
 #include "tests/support/run_gnm.h"
 
@@ -329,23 +330,6 @@ TEST(MapStoreFormat, RefusesANewerFormatNamingIt) {
 // `map check --repair` rebuilds a damaged database in this gnm's schema: the poses of a format-2
 // map survive, and a format-1 one comes out as format 2.
 TEST(MapStoreFormat, ARepairRebuildKeepsPosesAndUpgrades) {
-  auto smash = [](const fs::path& dir, const std::string& table) {
-    int page = 0, page_size = 0;
-    {
-      SqliteDb db(dir / "graph.sqlite", SqliteDb::Access::kReadOnly);
-      SqliteStatement q(db, "SELECT rootpage FROM sqlite_master WHERE name = ?");
-      q.bind(1, table);
-      ASSERT_TRUE(q.step());
-      page = static_cast<int>(q.int64(0));
-      SqliteStatement ps(db, "PRAGMA page_size");
-      ASSERT_TRUE(ps.step());
-      page_size = static_cast<int>(ps.int64(0));
-    }
-    std::fstream f(dir / "graph.sqlite", std::ios::in | std::ios::out | std::ios::binary);
-    f.seekp(static_cast<std::streamoff>(page - 1) * page_size);
-    const std::string junk(64, '\x5a');
-    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
-  };
   const EdgePose pose{Pose2(1.0, 2.0, 0.5), 0.25, 0.125};
   const auto v2 = tempDir("format_repair") / "map";
   {
@@ -355,7 +339,7 @@ TEST(MapStoreFormat, ARepairRebuildKeepsPosesAndUpgrades) {
     map.addEdge({1, 0, 3.0, EdgeKind::kLinked, "m", pose});
     store.save(map);
   }
-  smash(v2, "embeddings");
+  smashTable(v2, "embeddings");
   MapCheckReport r = checkMap(v2, true);
   ASSERT_TRUE(r.readable) << r.problem;
   EXPECT_FALSE(r.salvage.empty());
@@ -363,7 +347,7 @@ TEST(MapStoreFormat, ARepairRebuildKeepsPosesAndUpgrades) {
 
   const auto v1 = format1Map("format_repair_v1");
   const auto before = format1Rows(v1);
-  smash(v1, "embeddings");  // opens: upgraded by the repair's writer before it is rebuilt
+  smashTable(v1, "embeddings");  // opens: upgraded by the repair's writer before it is rebuilt
   r = checkMap(v1, true);
   ASSERT_TRUE(r.readable) << r.problem;
   EXPECT_FALSE(r.salvage.empty());
@@ -374,7 +358,7 @@ TEST(MapStoreFormat, ARepairRebuildKeepsPosesAndUpgrades) {
 
   // A format-1 database that does not open at all is rebuilt from its edges without poses.
   const auto unreadable = format1Map("format_repair_unreadable");
-  smash(unreadable, "metadata");
+  smashTable(unreadable, "metadata");
   EXPECT_THROW(MapStore::open(unreadable, MapStore::Access::kWrite), InputError);
   r = checkMap(unreadable, true);
   ASSERT_TRUE(r.readable) << r.problem;

@@ -13,6 +13,7 @@
 #include "mapping/map_lock.h"
 #include "mapping/sqlite_db.h"
 #include "mapping/sqlite_statement.h"
+#include "tests/mapping/damaged_database.h"
 #include "tests/mapping/fake_distance_model.h"
 #include "tests/support/run_gnm.h"
 
@@ -33,26 +34,6 @@ void recordChain(MapStore& store, int n, const std::string& robot = "testbot") {
     if (prev >= 0) e = MapEdge{prev, -1, 4.0, EdgeKind::kTemporal, ""};
     prev = store.appendNode(node, placeImage({i, 0, 0}, 16), e);
   }
-}
-
-// Overwrites the first page of `table`'s b-tree with garbage, as a bad sector or a stray write
-// would; the rest of the file is intact.
-void smashTable(const fs::path& dir, const std::string& table) {
-  int page = 0, page_size = 0;
-  {
-    SqliteDb db(dir / "graph.sqlite", SqliteDb::Access::kReadOnly);
-    SqliteStatement q(db, "SELECT rootpage FROM sqlite_master WHERE name = ?");
-    q.bind(1, table);
-    ASSERT_TRUE(q.step());
-    page = static_cast<int>(q.int64(0));
-    SqliteStatement ps(db, "PRAGMA page_size");
-    ASSERT_TRUE(ps.step());
-    page_size = static_cast<int>(ps.int64(0));
-  }
-  std::fstream f(dir / "graph.sqlite", std::ios::in | std::ios::out | std::ios::binary);
-  f.seekp(static_cast<std::streamoff>(page - 1) * page_size);
-  const std::string junk(64, '\x5a');
-  f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
 }
 
 std::string errorOf(const std::function<void()>& f) {

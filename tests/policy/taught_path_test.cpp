@@ -36,6 +36,19 @@ TopoMap straightMap(int nodes, int traversal = 0, bool with_odometry = true) {
   return map;
 }
 
+// Traversal 1: nodes 10-12 every 0.2 m along its own odometry, whose origin is another.
+void addSecondTraversal(TopoMap& map) {
+  for (int k = 0; k < 3; ++k) {
+    MapNode n;
+    n.id = 10 + k;
+    n.image = "images/b" + std::to_string(k) + ".png";
+    n.time = k;
+    n.traversal = 1;
+    n.odometry = Pose2(7, 7, 1.0) * Pose2(0.2 * k, 0, 0);
+    map.addNode(n);
+  }
+}
+
 std::vector<NodeId> idsOf(const TopoMap& map) {
   std::vector<NodeId> out;
   for (const auto& [id, n] : map.nodes()) out.push_back(id);
@@ -334,16 +347,7 @@ TEST(TaughtPath, ATurnInPlaceAtTheStartIsDrivenNotSkipped) {
 
 TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
   TopoMap map = straightMap(3, 0);
-  // A second traversal whose odometry has another origin, linked at its first node.
-  for (int k = 0; k < 3; ++k) {
-    MapNode n;
-    n.id = 10 + k;
-    n.image = "images/b" + std::to_string(k) + ".png";
-    n.time = k;
-    n.traversal = 1;
-    n.odometry = Pose2(7, 7, 1.0) * Pose2(0.2 * k, 0, 0);
-    map.addNode(n);
-  }
+  addSecondTraversal(map);  // linked at its first node
   TaughtPathTracker tracker(map, robot());
   tracker.setPath({0, 1, 2, 10, 11, 12});
   ASSERT_TRUE(tracker.available());
@@ -353,15 +357,7 @@ TEST(TaughtPath, ALinkedEdgeJoinsTwoTraversalsAtOnePlace) {
 
 TEST(TaughtPath, ALinkWithAPoseContinuesThroughIt) {
   TopoMap map = straightMap(3, 0);
-  for (int k = 0; k < 3; ++k) {
-    MapNode n;
-    n.id = 10 + k;
-    n.image = "images/b" + std::to_string(k) + ".png";
-    n.time = k;
-    n.traversal = 1;
-    n.odometry = Pose2(7, 7, 1.0) * Pose2(0.2 * k, 0, 0);
-    map.addNode(n);
-  }
+  addSecondTraversal(map);
   // The link's images put node 10 0.3 m ahead of node 2 and 0.4 m to its left, turned 90 deg.
   MapEdge link{2, 10, 1.0, EdgeKind::kLinked, "m"};
   link.pose = EdgePose{Pose2(0.3, 0.4, std::numbers::pi / 2), 0.05, 0.02};
