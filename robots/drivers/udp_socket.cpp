@@ -34,8 +34,9 @@ bool UdpSocket::isIpv4(const std::string& host) {
 UdpSocket::UdpSocket(const std::string& host, std::uint16_t port) {
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
-  const int yes = 1;
-  ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  // No SO_REUSEADDR: on Linux it lets two UDP sockets share a port (bind to port 0 may even hand
+  // out one in use), and the datagrams then go to only one of them. A second program listening
+  // on the Tello's state port must be a clear error, not a robot that silently stops hearing it.
   const sockaddr_in a = addressOf(host, port);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const int err = errno;

@@ -5,6 +5,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "robots/drivers/udp_socket.h"
 #include "tests/robots/driver_test_support.h"
 #include "tests/robots/fake_tello.h"
 #include "tests/support/run_gnm.h"
@@ -169,6 +170,19 @@ TEST(TelloRobot, OdometryIntegratesTheStateSpeeds) {
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
   EXPECT_GT(robot.odometry().x(), 0.1);
   EXPECT_NEAR(robot.odometry().y(), 0.0, 0.02);
+}
+
+TEST(TelloRobot, AStatePortInUseIsAFaultBeforeAnythingFlies) {
+  test::FakeTello tello;
+  const UdpSocket other_listener("0.0.0.0", tello.statePort());
+  TelloRobot robot(telloConfig(tello));
+  try {
+    robot.start();
+    FAIL() << "expected RobotFault";
+  } catch (const RobotFault& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot listen on UDP"));
+  }
+  EXPECT_TRUE(tello.sdkCommands().empty());
 }
 
 TEST(TelloRobot, ABadAddressIsAConfigError) {
