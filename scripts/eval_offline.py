@@ -24,7 +24,11 @@ on the same pairs. Scores (overall and per dataset):
              similarity of predicted vs true (x, y) per waypoint, averaged; endpoint_error and
              mean_waypoint_error (L2, normalised units: one unit = one sample's mean travel;
              metres for an --unnormalised model); heading_error_deg of the last waypoint;
-             the same on turning observations (|final dyaw| > 15 deg) as *_turns.
+             the same on turning observations (|final dyaw| > 15 deg) as *_turns;
+             lateral_corr and final_turn_corr, the correlation of predicted vs true lateral
+             offset and heading change of the last waypoint (0 for a head that never turns,
+             however small its endpoint error), and turn_sign_agreement_turns, the share of
+             turning observations whose prediction turns at least 1 degree the same way.
   goal relit with --goal-relight STOPS [--goal-noise SIGMA]: the same pairs again with every
              goal image one exposure of exactly +STOPS or -STOPS (the sign drawn per pair)
              plus Gaussian noise of SIGMA levels (default 3, at the network's input size),
@@ -139,6 +143,13 @@ def _cos(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (a * b).sum(-1) / (na * nb)
 
 
+def _corr(a: np.ndarray, b: np.ndarray) -> float:
+    """Pearson correlation, 0 where either side does not vary."""
+    if len(a) < 2 or np.std(a) < 1e-12 or np.std(b) < 1e-12:
+        return 0.0
+    return float(np.corrcoef(a, b)[0, 1])
+
+
 def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.ndarray,
                     step_length: float) -> Dict:
     """Waypoint scores over goals 2..10 ahead of the given observations, and the baseline."""
@@ -159,8 +170,9 @@ def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.nd
     straight[:, :, 0] = step_length * np.arange(1, L + 1)
     base_end = np.linalg.norm(straight[:, -1] - label[:, -1, :2], axis=-1)
     base_cos = _cos(straight, label[:, :, :2]).mean(1)
-    turning = np.abs(np.arctan2(label[:, -1, 3], label[:, -1, 2])) > math.radians(
-        TURN_THRESHOLD_DEG)
+    label_turn = np.arctan2(label[:, -1, 3], label[:, -1, 2])
+    pred_turn = np.arctan2(pred[:, -1, 3], pred[:, -1, 2])
+    turning = np.abs(label_turn) > math.radians(TURN_THRESHOLD_DEG)
     out = {
         "waypoint_pairs": int(sel.sum()),
         "waypoint_cos_sim": float(cos.mean()),
@@ -171,6 +183,10 @@ def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.nd
         "straight_cos_sim": float(base_cos.mean()),
         "straight_step_length": float(step_length),
         "turn_fraction": float(turning.mean()),
+        # Does the head follow the labels sideways at all? A head that always goes straight
+        # scores 0 here whatever its endpoint error (which the forward terms dominate).
+        "lateral_corr": _corr(pred[:, -1, 1], label[:, -1, 1]),
+        "final_turn_corr": _corr(pred_turn, label_turn),
     }
     if out["straight_endpoint_error"] > 0:
         out["endpoint_gain_vs_straight"] = 1.0 - out["endpoint_error"] / \
@@ -179,6 +195,10 @@ def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.nd
         out["endpoint_error_turns"] = float(end_err[turning].mean())
         out["straight_endpoint_error_turns"] = float(base_end[turning].mean())
         out["waypoint_cos_sim_turns"] = float(cos[turning].mean())
+        # share of turning labels whose predicted final heading turns >= 1 degree their way
+        out["turn_sign_agreement_turns"] = float(np.mean(
+            (np.sign(pred_turn[turning]) == np.sign(label_turn[turning]))
+            & (np.abs(pred_turn[turning]) >= math.radians(1.0))))
     return out
 
 

@@ -150,6 +150,8 @@ def main() -> int:
         check(abs(ab["endpoint_error"] - ac["endpoint_error"]) < 1e-3 and
               abs(ab["dist_mae"] - ac["dist_mae"]) < 1e-3,
               "bundle and checkpoint give the same scores")
+        check(all(-1.0 <= ab.get(k, 2.0) <= 1.0 for k in ("lateral_corr", "final_turn_corr")),
+              "eval_offline scores whether the waypoints follow the labels sideways")
         rb, rc = sb.get("goal_relit", {}), sc.get("goal_relit", {})
         check(rb.get("stops") == 1 and "pixel_baseline" in rb and "pairwise_acc_drop" in rb and
               abs(rb["scores"]["all"]["dist_mae"] - rc["scores"]["all"]["dist_mae"]) < 1e-3,
