@@ -110,6 +110,39 @@ double pathLength(const std::vector<Eigen::Vector2d>& p) {
   return s;
 }
 
+// The step nearest `t` seconds into the run, and why: each stage's decision.
+int printStep(std::ostream& out, const RunLogData& d, double t, bool json) {
+  if (d.steps.empty()) throw InputError("the run log has no steps");
+  const auto nearest = std::min_element(
+      d.steps.begin(), d.steps.end(),
+      [&](const auto& a, const auto& b) { return std::abs(a.t - t) < std::abs(b.t - t); });
+  const RunLogStep& s = *nearest;
+  if (json) {
+    JsonWriter j;
+    j.beginObject()
+        .field("t", s.t)
+        .field("seq", static_cast<long long>(s.seq))
+        .field("mode", s.mode);
+    j.key("node");
+    s.node ? j.value(*s.node) : j.null();
+    j.field("distance", s.distance);
+    j.key("subgoal");
+    s.subgoal ? j.value(*s.subgoal) : j.null();
+    j.field("v", s.command.v).field("vy", s.command.vy).field("w", s.command.w);
+    j.key("why").beginObject();
+    for (const auto& [stage, decision] : s.why) j.field(stage, decision);
+    j.endObject().endObject();
+    out << j.str() << "\n";
+    return 0;
+  }
+  out << std::fixed << std::setprecision(2) << "t " << s.t << " s (step seq " << s.seq << "), "
+      << s.mode << ": v " << s.command.v << " m/s, w " << s.command.w << " rad/s\n";
+  if (s.why.empty()) out << "  (no stage decisions logged at this step)\n";
+  for (const auto& [stage, decision] : s.why)
+    out << "  " << std::left << std::setw(10) << stage << std::right << decision << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void registerRunCommands(CLI::App& app, CommandContext& ctx) {
@@ -146,14 +179,21 @@ void registerRunCommands(CLI::App& app, CommandContext& ctx) {
     });
   }
   {
-    auto* cmd = run->add_subcommand("info", "Summarise a run log");
+    auto* cmd =
+        run->add_subcommand("info", "Summarise a run log, or say why it did what it did at a step");
     auto dir = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
+    auto at = std::make_shared<double>(-1);
     cmd->add_option("log", *dir, "The run log directory")->required();
     cmd->add_flag("--json", *json, "Print JSON");
-    cmd->callback([&ctx, dir, json] {
-      ctx.run = [&ctx, dir, json] {
+    cmd->add_option("--at", *at,
+                    "Seconds into the run: print the step nearest then, with what each "
+                    "navigator stage decided")
+        ->check(CLI::NonNegativeNumber);
+    cmd->callback([&ctx, dir, json, at] {
+      ctx.run = [&ctx, dir, json, at] {
         const RunLogData d = RunLog::read(*dir);
+        if (*at >= 0) return printStep(ctx.out, d, *at, *json);
         const double odom_len = pathLength(odometryPoints(d));
         const auto truth = truePoints(d);
         std::size_t collisions = 0;

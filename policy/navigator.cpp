@@ -26,19 +26,6 @@ constexpr std::size_t kTaughtWaypoints = 8;
 // (corners tracked from the map image into both must still find them).
 constexpr std::size_t kMotionFrames = 6;
 constexpr double kMaxMotionBaseline = 0.5;  // m
-// Near the goal but the frame does not show its image: the final approach servos on the goal's
-// image at half the step cap for at most this many metres; then the robot stops and says so.
-constexpr double kFinalApproach = 0.6;  // m
-// The servo needs this many matches with the goal's image (fewer: the GNM's waypoints, turned by
-// the visual bearing, approach instead); it turns in place until the turn is under kAligned,
-// then goes forward while the scene looks smaller than in the photo (the photo is ahead).
-constexpr int kServoMatches = 12;
-// Fewer consistent matches than this and the view's turn is noise: the servo turns instead by
-// the turn the goal photo was taken at from its node's heading (measured when it was vouched).
-constexpr int kServoConsistent = 8;
-constexpr double kAligned = 10.0 * std::numbers::pi / 180.0;
-constexpr std::size_t kServoWaypoints = 5;
-
 NavigatorOptions::NavigatorOptions() {
   localizer.relocalise_above = kRelocaliseAbove;
   localizer.lost_margin = kLostMargin;
@@ -82,13 +69,18 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       localizer_(map, images, model, embeddings, options.localizer),
       bearing_(robot.camera),
       views_(bearing_.matcher(), options.views),
-      arrival_views_(bearing_.matcher(), options.arrival_views),
       voucher_(map, images, model, localizer_, views_, options.goal_vouch),
       parallax_(bearing_.matcher()),
       tracker_(map, robot, options.taught),
       verifier_(bearing_, options.verify_matches),
       planner_(map),
-      buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate, options.context_slot_tolerance) {
+      buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate, options.context_slot_tolerance),
+      gate_({.slack = options.progress_slack}),
+      arrival_(bearing_.matcher(),
+               {.views = options.arrival_views, .goal_threshold = options.goal_threshold}),
+      blend_(
+          {.bearing_gain = options.bearing_gain, .taught_path_weight = options.taught_path_weight}),
+      limit_({.max_step = options.max_step, .cautious_start = options.cautious_start}) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
   if (!(options_.close_threshold > 0) || !(options_.goal_threshold > 0))
     throw std::invalid_argument("Navigator: close and goal thresholds must be > 0");
@@ -102,68 +94,22 @@ void Navigator::setGoal(NodeId goal) {
   map_.node(goal);  // InputError for an unknown node
   goal_ = goal;
   goal_image_.release();
-  goal_features_.reset();
+  arrival_.forgetGoal();
   goal_place_.clear();
   goal_place_turns_.clear();
-  goal_view_.reset();
   setPath({});
 }
 
 void Navigator::setPath(std::vector<NodeId> path) {
   path_ = std::move(path);
-  path_arc_.assign(path_.size(), 0.0);
-  for (std::size_t k = 1; k < path_.size(); ++k) {
-    const MapNode& a = map_.node(path_[k - 1]);
-    const MapNode& b = map_.node(path_[k]);
-    const bool same = a.traversal == b.traversal && a.odometry && b.odometry;
-    path_arc_[k] = path_arc_[k - 1] +
-                   (same ? (b.odometry->translation() - a.odometry->translation()).norm() : 0.0);
-  }
-  anchor_arc_.reset();
-  driven_ = 0;
+  gate_.setPath(map_, path_);
   localizer_.setPath(path_);
   tracker_.setPath(path_);
 }
 
 bool Navigator::gate(Localization& loc) {
-  if (options_.progress_slack <= 0 || !loc.node || path_.empty()) return false;
-  auto indexOf = [&](NodeId id) -> std::optional<std::size_t> {
-    const auto it = std::find(path_.begin(), path_.end(), id);
-    if (it == path_.end()) return std::nullopt;
-    return static_cast<std::size_t>(it - path_.begin());
-  };
-  const auto i = indexOf(*loc.node);
-  if (!i) return false;  // off the path: the caller replans from there
-  const double arc = path_arc_[*i];
-  if (!anchor_arc_ || arc <= *anchor_arc_) {
-    // The first estimate on this path, or one behind the anchor: the robot is there.
-    anchor_arc_ = arc;
-    driven_ = 0;
-    return false;
-  }
-  const double allowed = *anchor_arc_ + driven_ + options_.progress_slack;
-  if (arc <= allowed) return false;
-  // Too far ahead for what the wheels say: the best scored node on the path within reach.
-  std::optional<NodeId> best;
-  double best_d = 0;
-  for (const auto& [id, d] : loc.scores) {
-    const auto k = indexOf(id);
-    if (!k || path_arc_[*k] > allowed) continue;
-    if (!best || d < best_d) {
-      best = id;
-      best_d = d;
-    }
-  }
-  if (!best) {
-    // Nothing scored within reach: the farthest node that is.
-    std::size_t k = *i;
-    while (k > 0 && path_arc_[k] > allowed) --k;
-    best = path_[k];
-    best_d = loc.distance;
-  }
-  localizer_.setEstimate(*best);
-  loc.node = best;
-  loc.distance = best_d;
+  if (!gate_.hold(loc)) return false;
+  localizer_.setEstimate(*loc.node);
   return true;
 }
 
@@ -188,9 +134,7 @@ void Navigator::reset() {
   place_confirmed_ = false;
   fixed_this_run_ = false;
   driven_this_run_ = 0;
-  approach_start_.reset();
-  approach_start_yaw_ = 0;
-  approach_heading_offset_ = 0;
+  approach_.reset();
   looked_at_start_ = false;
 }
 
@@ -209,12 +153,26 @@ std::vector<NormalisedWaypoint> Navigator::toWaypoints(const GnmPrediction& p) c
   return out;
 }
 
+namespace {
+
+std::string fmt(const char* format, double a, double b = 0) {
+  char text[160];
+  std::snprintf(text, sizeof text, format, a, b);
+  return text;
+}
+
+std::string nodeAt(NodeId node, double steps) {
+  return "node " + std::to_string(node) + fmt(" at %.1f steps", steps);
+}
+
+}  // namespace
+
 NavigatorStep Navigator::step(const Frame& frame) {
   if (goal_ < 0) throw std::logic_error("Navigator::step before a goal was set");
   NavigatorStep s;
   if (last_odometry_) {
     const double moved = (frame.odometry.translation() - last_odometry_->translation()).norm();
-    driven_ += moved;
+    gate_.drove(moved);
     since_fix_ += moved;
     driven_this_run_ += moved;
   }
@@ -233,11 +191,12 @@ NavigatorStep Navigator::step(const Frame& frame) {
   if (!looked_at_start_) {
     looked_at_start_ = true;
     NavigatorStep probe;
-    if (options_.arrival_evidence && confirmArrival(images, probe, std::nullopt) && goal_view_ &&
-        goal_view_->same_place) {
+    if (options_.arrival_evidence && confirmArrival(images, probe, std::nullopt) &&
+        arrival_.lastView() && arrival_.lastView()->same_place) {
       s.reached = true;
       s.subgoal = goal_;
       s.arrival = "at the start: " + probe.arrival;
+      s.decide("arrival", s.arrival);
       return s;
     }
     // Where the run starts, the map has not said: the frame placed like a goal photo (one place
@@ -245,13 +204,30 @@ NavigatorStep Navigator::step(const Frame& frame) {
     // a static context and picks look-alikes metres away.
     if (options_.goal_vouch.check_views && !localizer_.estimate()) {
       const GoalVouch start = voucher_.vouch(images.back());
-      if (start.verdict == GoalVouch::Verdict::kVouched) localizer_.setEstimate(start.node);
+      if (start.verdict == GoalVouch::Verdict::kVouched) {
+        localizer_.setEstimate(start.node);
+        s.decide("start",
+                 "the first frame shares its view with node " + std::to_string(start.node));
+      }
     }
   }
+
+  // Stages localise, verify, gate.
   s.localization = localizer_.update(images);
-  s.verified = verifyPlace(images.back(), s.localization);
-  s.gated = gate(s.localization);
   const Localization& loc = s.localization;
+  if (loc.lost || !loc.node)
+    s.decide("localise", "lost: no node scored under the relocalise threshold");
+  else
+    s.decide("localise", nodeAt(*loc.node, loc.distance) +
+                             (loc.relocalised ? " (searched the whole map)" : ""));
+  s.verified = verifyPlace(images.back(), s.localization);
+  if (s.verified)
+    s.decide("verify", "feature matches place the robot at node " + std::to_string(*loc.node));
+  const std::optional<NodeId> proposed = loc.node;
+  s.gated = gate(s.localization);
+  if (s.gated)
+    s.decide("gate", "node " + std::to_string(*proposed) + " is further along than odometry " +
+                         "allows: held at node " + std::to_string(*loc.node));
   if (!std::isfinite(loc.distance) && loc.node)
     throw ModelError("the model returned a non-finite distance while localising");
   NodeId here = -1;
@@ -266,48 +242,35 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.bridged = true;
     here = path_[*nearest];
     localizer_.setEstimate(here);  // the window moves with the robot
+    s.decide("localise",
+             fmt("bridged on odometry (%.2f m since the last fix) to node ", since_fix_) +
+                 std::to_string(here));
   } else {
     since_fix_ = 0;
     here = *loc.node;
     if (s.verified || loc.distance <= options_.weak_localisation_above) place_confirmed_ = true;
   }
+
+  // Stage plan.
   if (std::find(path_.begin(), path_.end(), here) == path_.end()) {
     const auto planned = planToGoal(here);
     if (!planned) {
       s.no_path = true;
+      s.decide("plan", "no path from node " + std::to_string(here) + " to the goal");
       return s;
     }
     setPath(planned->nodes);
     gate(s.localization);  // anchors the gate at the estimate
     s.replanned = true;
+    s.decide("plan", std::to_string(planned->nodes.size()) + " nodes from node " +
+                         std::to_string(here) + " to node " + std::to_string(path_.back()));
   }
   std::size_t i = std::find(path_.begin(), path_.end(), here) - path_.begin();
   s.remaining = path_.size() - 1 - i;
 
-  // The taught path: dead-reckon along it, correct the heading by the nearest node's image.
-  std::optional<TaughtPathStep> taught;
-  if (options_.taught_path_weight > 0 && tracker_.available()) {
-    const bool weak = !s.verified && !s.bridged && loc.distance > options_.weak_localisation_above;
-    if (const auto reference = tracker_.predict(i, frame.odometry, weak)) {
-      Pose2 robot;
-      if (const auto fix = parallaxFix(*reference, frame, robot)) {
-        // The fit's heading is the camera's alone, free of the offset the median mixes in.
-        tracker_.correctHeading(*reference, -fix->camera.yaw());
-        tracker_.correctLateral(*reference, robot, fix->lateral_sd);
-        tracker_.correctAlong(*reference, robot, fix->along_sd);
-        s.bearing = -fix->camera.yaw();
-        s.parallax = robot;
-        s.parallax_motion = fix->from_motion;
-        place_confirmed_ = true;
-        fixed_this_run_ = true;
-      } else if (const auto b =
-                     bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
-        tracker_.correctHeading(*reference, b->bearing);
-        s.bearing = b->bearing;
-      }
-      taught = tracker_.propose(kTaughtWaypoints);
-    }
-  }
+  // Stage taught: dead-reckon along the taught path, the pose corrected by the nearest node's
+  // image.
+  const std::optional<TaughtPathStep> taught = trackTaughtPath(i, frame, images, s);
   // The model's distance may start the arrival check only where the taught path agrees the
   // robot is near.
   bool may_reach = true;
@@ -332,8 +295,8 @@ NavigatorStep Navigator::step(const Frame& frame) {
     }
   }
 
-  // At the goal node: reached where the frame shows its image, unless the goal is a photo to
-  // close in on.
+  // Stages arrival and subgoal. At the goal node: reached where the frame shows its image,
+  // unless the goal is a photo to close in on.
   if (may_reach && here == goal_ && goal_image_.empty() && loc.distance < options_.goal_threshold &&
       confirmArrival(images, s, std::nullopt)) {
     s.reached = true;
@@ -348,6 +311,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
     p = model_.predict(images, goal_image_);
     checkPrediction(p);
     s.subgoal_distance = p.distance;
+    s.decide("subgoal", fmt("the goal image at %.1f steps", p.distance));
     if (may_reach && p.distance < options_.goal_threshold &&
         confirmArrival(images, s, p.distance)) {
       s.reached = true;
@@ -370,13 +334,16 @@ NavigatorStep Navigator::step(const Frame& frame) {
     s.subgoal = path_[target];
     s.subgoal_distance = p.distance;
     target_image = images_.get(map_.node(path_[target]));
+    s.decide("subgoal", nodeAt(path_[target], p.distance) + ", " + std::to_string(target - i) +
+                            " ahead of the estimate");
     if (may_reach && path_[target] == goal_ && goal_image_.empty() &&
         p.distance < options_.goal_threshold && confirmArrival(images, s, p.distance)) {
       s.reached = true;
       return s;
     }
   }
-  // The final approach: near the goal by the map, not by the frame. The taught path has nothing
+
+  // Stage approach: near the goal by the map, not by the frame. The taught path has nothing
   // left to replay; a visual servo on the goal's image closes in (or, without matches to servo
   // on, the GNM's waypoints turned by the bearing).
   const bool approaching =
@@ -384,56 +351,88 @@ NavigatorStep Navigator::step(const Frame& frame) {
   std::vector<NormalisedWaypoint> servo;
   if (approaching) {
     s.unconfirmed_end = true;
-    if (!approach_start_) {
-      approach_start_ = driven_this_run_;
-      approach_start_yaw_ = frame.odometry.yaw();
+    if (!approach_.started()) {
       // The photo's heading is known from its node's; the robot may face off the node's own
       // heading at the end of the taught path (the tracker knows by how much).
       const auto off = taught && path_.back() == goal_ ? tracker_.turnToEndHeading() : std::nullopt;
-      approach_heading_offset_ = off.value_or(0.0);
+      approach_.begin(driven_this_run_, frame.odometry.yaw(), off.value_or(0.0));
     }
-    bool nothing_to_try = false;
-    servo = servoWaypoints(frame.odometry.yaw() - approach_start_yaw_, nothing_to_try);
-    if (nothing_to_try || driven_this_run_ - *approach_start_ > kFinalApproach) {
+    const FinalApproach::Proposal proposal =
+        approach_.propose(driven_this_run_, frame.odometry.yaw(), arrival_.lastView(), photoTurn());
+    if (proposal.give_up) {
       s.approach_failed = true;
+      s.decide("approach", "gave up: nothing left to try, or its distance driven");
       return s;
     }
+    servo = proposal.waypoints;
+    s.decide("approach", servo.empty() ? "nothing to servo on: the GNM's waypoints approach"
+                                       : "servoing on the goal's image");
   }
+
+  // Stage waypoints: the GNM's (or the servo's), turned by the bearing, blended with the
+  // taught path's.
   s.waypoints = servo.empty() ? toWaypoints(p) : servo;
   const double weight = taught && !approaching ? options_.taught_path_weight : 0.0;
-  if (servo.empty() && weight < 1 && options_.bearing_gain > 0 && !target_image.empty()) {
+  if (servo.empty() && blend_.wantsBearing(weight) && !target_image.empty()) {
     if (const auto b = bearing_.estimate(images.back(), target_image)) {
-      s.bearing = options_.bearing_gain * b->bearing;
-      const double c = std::cos(*s.bearing), sn = std::sin(*s.bearing);
-      for (NormalisedWaypoint& w : s.waypoints) {
-        const double x = w.x, y = w.y, wc = w.cos_yaw, ws = w.sin_yaw;
-        w.x = c * x - sn * y;
-        w.y = sn * x + c * y;
-        w.cos_yaw = c * wc - sn * ws;
-        w.sin_yaw = sn * wc + c * ws;
-      }
+      s.bearing = blend_.turnFor(b->bearing);
+      WaypointBlend::turn(s.waypoints, *s.bearing);
     }
   }
-  if (weight > 0) {
-    const std::size_t n = std::min(s.waypoints.size(), taught->waypoints.size());
-    s.waypoints.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      NormalisedWaypoint& w = s.waypoints[k];
-      const NormalisedWaypoint& t = taught->waypoints[k];
-      w.x = weight * t.x + (1 - weight) * w.x;
-      w.y = weight * t.y + (1 - weight) * w.y;
-      const double yaw = std::atan2(t.sin_yaw, t.cos_yaw) * weight +
-                         std::atan2(w.sin_yaw, w.cos_yaw) * (1 - weight);
-      w.cos_yaw = std::cos(yaw);
-      w.sin_yaw = std::sin(yaw);
-    }
-  }
-  const bool cautious =
-      approaching || (!fixed_this_run_ && driven_this_run_ < options_.cautious_start);
-  s.command =
-      capStep(turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_),
-              cautious ? 0.5 * options_.max_step : options_.max_step);
+  if (weight > 0) WaypointBlend::blend(s.waypoints, taught->waypoints, weight);
+  s.decide("waypoints", (servo.empty() ? fmt("GNM %.2f, taught path %.2f", 1 - weight, weight)
+                                       : std::string("servo")) +
+                            (s.bearing && weight < 1 ? fmt(", turned %.1f deg by the bearing",
+                                                           *s.bearing * 180.0 / std::numbers::pi)
+                                                     : ""));
+
+  // Stage limit.
+  const bool cautious = limit_.cautious(approaching, fixed_this_run_, driven_this_run_);
+  const VelocityCommand wanted =
+      turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_);
+  s.command = limit_.limit(wanted, robot_.frame_rate, cautious);
+  if (s.command.v != wanted.v || s.command.vy != wanted.vy)
+    s.decide("limit",
+             fmt("%.2f m/s capped to %.2f", std::hypot(wanted.v, wanted.vy),
+                 std::hypot(s.command.v, s.command.vy)) +
+                 (cautious ? " (cautious: not yet fixed against the map, or approaching)" : ""));
   return s;
+}
+
+std::optional<TaughtPathStep> Navigator::trackTaughtPath(std::size_t i, const Frame& frame,
+                                                         const std::vector<cv::Mat>& images,
+                                                         NavigatorStep& s) {
+  if (!(options_.taught_path_weight > 0 && tracker_.available())) return std::nullopt;
+  const Localization& loc = s.localization;
+  const bool weak = !s.verified && !s.bridged && loc.distance > options_.weak_localisation_above;
+  const auto reference = tracker_.predict(i, frame.odometry, weak);
+  if (!reference) return std::nullopt;
+  Pose2 robot;
+  if (const auto fix = parallaxFix(*reference, frame, robot)) {
+    // The fit's heading is the camera's alone, free of the offset the median mixes in.
+    tracker_.correctHeading(*reference, -fix->camera.yaw());
+    tracker_.correctLateral(*reference, robot, fix->lateral_sd);
+    tracker_.correctAlong(*reference, robot, fix->along_sd);
+    s.bearing = -fix->camera.yaw();
+    s.parallax = robot;
+    s.parallax_motion = fix->from_motion;
+    place_confirmed_ = true;
+    fixed_this_run_ = true;
+    s.decide("taught", "parallax fix against node " + std::to_string(path_[*reference]) +
+                           fmt(": %.2f m sideways, %.1f deg", robot.y(),
+                               robot.yaw() * 180.0 / std::numbers::pi) +
+                           (fix->from_motion ? " (structure from the robot's motion)" : ""));
+  } else if (const auto b =
+                 bearing_.estimate(images.back(), images_.get(map_.node(path_[*reference])))) {
+    tracker_.correctHeading(*reference, b->bearing);
+    s.bearing = b->bearing;
+    s.decide("taught", fmt("bearing %.1f deg to node ", b->bearing * 180.0 / std::numbers::pi) +
+                           std::to_string(path_[*reference]));
+  } else {
+    s.decide("taught", "dead reckoning from node " + std::to_string(path_[*reference]) +
+                           " (its image gave no fix)");
+  }
+  return tracker_.propose(kTaughtWaypoints);
 }
 
 std::optional<PlannedPath> Navigator::planToGoal(NodeId here) {
@@ -445,49 +444,14 @@ std::optional<PlannedPath> Navigator::planToGoal(NodeId here) {
     auto path = planner_.plan(here, end);
     if (path && (!best || path->cost < best->cost)) best = std::move(path);
   }
-  if (best && best->nodes.back() != goal_) {
-    goal_ = best->nodes.back();
-    goal_features_.reset();  // the goal's image is the photo: nothing else changes
-  }
+  if (best && best->nodes.back() != goal_) goal_ = best->nodes.back();  // the photo stays
   return best;
 }
 
-std::vector<NormalisedWaypoint> Navigator::servoWaypoints(double turned,
-                                                          bool& nothing_to_try) const {
-  nothing_to_try = false;
-  double yaw = 0, reach = 0.05;
-  if (goal_view_ && goal_view_->consistent >= kServoConsistent) {
-    // Forward one waypoint unit over the arc while aligned and the photo is ahead; a few
-    // centimetres otherwise, which the controller turns to face. Aligned with the scene as big
-    // as in the photo or bigger, and still not the same view: the photo is not ahead.
-    yaw = goal_view_->yaw;
-    const bool aligned = std::abs(yaw) < kAligned;
-    if (aligned && goal_view_->scale >= 1.0) nothing_to_try = true;
-    if (aligned && goal_view_->scale < 1.0) reach = 1.0;
-  } else {
-    // Too few matches agree to steer by: face the way the photo was taken from its node, by
-    // odometry since the approach began, then give up.
-    const auto it = std::find(goal_place_.begin(), goal_place_.end(), goal_);
-    const double expected =
-        it == goal_place_.end() ? std::nan("") : goal_place_turns_[it - goal_place_.begin()];
-    if (!std::isfinite(expected)) {
-      if (!goal_view_ || goal_view_->matches < kServoMatches) return {};  // the GNM's waypoints
-      nothing_to_try = true;
-      return {};
-    }
-    yaw = std::remainder(expected + approach_heading_offset_ - turned, 2 * std::numbers::pi);
-    if (std::abs(yaw) < kAligned) {
-      nothing_to_try = true;
-      return {};
-    }
-  }
-  std::vector<NormalisedWaypoint> out;
-  for (std::size_t k = 1; k <= kServoWaypoints; ++k) {
-    const double share = static_cast<double>(k) / kServoWaypoints;
-    const double a = yaw * share, d = reach * share;
-    out.push_back({d * std::cos(a), d * std::sin(a), std::cos(a), std::sin(a)});
-  }
-  return out;
+std::optional<double> Navigator::photoTurn() const {
+  const auto it = std::find(goal_place_.begin(), goal_place_.end(), goal_);
+  if (it == goal_place_.end()) return std::nullopt;
+  return goal_place_turns_[it - goal_place_.begin()];
 }
 
 std::optional<ParallaxFix> Navigator::parallaxFix(std::size_t reference, const Frame& frame,
@@ -545,31 +509,17 @@ bool Navigator::confirmArrival(const std::vector<cv::Mat>& context, NavigatorSte
                                std::optional<double> model_distance) {
   if (!options_.arrival_evidence) return true;
   const cv::Mat goal = goal_image_.empty() ? images_.get(map_.node(goal_)) : goal_image_;
-  if (!goal_features_) goal_features_ = views_.matcher().detect(goal);
-  const ViewComparison view =
-      arrival_views_.compare(views_.matcher().detect(context.back()), *goal_features_);
-  goal_view_ = view;
-  if (view.same_place) {
-    s.arrival = "the frame shows the goal's image: " + view.str();
-    return true;
-  }
-  if (view.textured) {
-    s.arrival = "the frame does not show the goal's image: " + view.str();
-    return false;
-  }
-  // Too little texture for geometry: the model's word, from the current context.
-  if (!model_distance) {
-    const GnmPrediction p = model_.predict(context, goal);
-    checkPrediction(p);
-    model_distance = p.distance;
-  }
-  char why[160];
-  std::snprintf(why, sizeof why,
-                "too little texture to check the view (%s); the model puts the "
-                "goal's image %.1f steps away",
-                view.str().c_str(), *model_distance);
-  s.arrival = why;
-  return *model_distance < options_.goal_threshold;
+  const bool reached = arrival_.check(
+      context.back(), goal,
+      [&] {
+        if (model_distance) return *model_distance;
+        const GnmPrediction p = model_.predict(context, goal);
+        checkPrediction(p);
+        return static_cast<double>(p.distance);
+      },
+      s.arrival);
+  s.decide("arrival", (reached ? "reached: " : "not reached: ") + s.arrival);
+  return reached;
 }
 
 bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {
@@ -585,18 +535,6 @@ bool Navigator::verifyPlace(const cv::Mat& frame, Localization& loc) {
   for (const auto& [n, d] : loc.scores)
     if (n == *place) loc.distance = d;
   return true;
-}
-
-VelocityCommand Navigator::capStep(VelocityCommand command, double max_step) const {
-  if (max_step <= 0) return command;
-  const double speed = std::hypot(command.v, command.vy);
-  const double cap = max_step * robot_.frame_rate;
-  if (speed <= cap) return command;
-  const double scale = cap / speed;  // the same path, slower: curvature is kept
-  command.v *= scale;
-  command.vy *= scale;
-  command.w *= scale;
-  return command;
 }
 
 }  // namespace gnm

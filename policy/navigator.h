@@ -18,6 +18,11 @@
 #include "policy/navigator_model.h"
 #include "policy/parallax_pose.h"
 #include "policy/place_verifier.h"
+#include "policy/stages/arrival_check.h"
+#include "policy/stages/final_approach.h"
+#include "policy/stages/progress_gate.h"
+#include "policy/stages/step_limit.h"
+#include "policy/stages/waypoint_blend.h"
 #include "policy/taught_path.h"
 #include "policy/view_check.h"
 #include "policy/visual_bearing.h"
@@ -43,11 +48,7 @@ struct NavigatorOptions {
   // The same for the current frame against the goal's image on arrival: a tighter scale, since
   // a photo is placed at the node whose view it shares, but reached only where it was taken
   // (log scale 0.15: about 0.5 m of scenery 3 m away).
-  ViewCheckOptions arrival_views = tighterScale(views, 0.15);
-  static ViewCheckOptions tighterScale(ViewCheckOptions o, double max_log_scale) {
-    o.max_log_scale = max_log_scale;
-    return o;
-  }
+  ViewCheckOptions arrival_views = ArrivalCheck::Options::tightened(views);
   // "Reached" needs evidence from the current frame against the goal's image (the photo, or
   // the goal node's image): the same view by ViewCheck, or, where either image has too little
   // texture to judge, the model's distance under goal_threshold. Being localised at the goal
@@ -116,6 +117,12 @@ struct NavigatorOptions {
   static NavigatorOptions authors();
 };
 
+// One stage's decision at a step, in words, for the run log: why the robot did what it did.
+struct StageDecision {
+  std::string stage;  // localise, verify, gate, plan, taught, arrival, subgoal, approach, ...
+  std::string decision;
+};
+
 // What one navigation step decided. The navigator computes; its caller (runNavigation) sends.
 struct NavigatorStep {
   bool ready = false;  // the context buffer was full; nothing else is set when it was not
@@ -148,9 +155,17 @@ struct NavigatorStep {
   bool approach_failed = false;
   std::size_t remaining = 0;  // nodes left on the path after the estimate
   double context_span = 0.0;  // s, the context's oldest frame to its newest
+  std::vector<StageDecision> decisions;  // in the order the stages ran
+  void decide(std::string stage, std::string decision) {
+    decisions.push_back({std::move(stage), std::move(decision)});
+  }
 };
 
-// The closed loop's brain, one step per camera frame at the robot's frame_rate: the frame goes
+// The closed loop's brain, one step per camera frame at the robot's frame_rate, as named stages
+// over one per-step record (NavigatorStep), each saying what it decided: localise (Localizer),
+// verify (PlaceVerifier), gate (ProgressGate), plan (Planner), taught (TaughtPathTracker with
+// ParallaxPose and VisualBearing), arrival (ArrivalCheck), subgoal, approach (FinalApproach),
+// waypoints (WaypointBlend), limit (StepLimit). In more detail: the frame goes
 // into a ContextBuffer (the model's context, spaced 1 / frame_rate); the Localizer (window along
 // the path + global relocalisation) says which node the robot is at; Dijkstra (Planner) plans
 // from there to the goal when the estimate leaves the path; the subgoal is the estimate, or the
@@ -192,24 +207,24 @@ class Navigator {
   std::vector<NormalisedWaypoint> toWaypoints(const GnmPrediction& p) const;
   void setPath(std::vector<NodeId> path);
   bool gate(Localization& loc);
-  VelocityCommand capStep(VelocityCommand command, double max_step) const;
   bool verifyPlace(const cv::Mat& frame, Localization& loc);
-  // Whether the current frame shows the goal's image (arrival_evidence); says why in s.arrival.
   // The path from `here` to the goal node, or where there is none to another node of the goal
   // photo's place (the cheapest, which then becomes the goal node); nullopt when none has one.
   std::optional<PlannedPath> planToGoal(NodeId here);
-  // The final approach's waypoints: a visual servo on the goal's image (goal_view_), turning by
-  // its turn and going forward while the scene looks smaller than in the photo; empty when
-  // the view gives nothing to servo on.
-  // `turned`: rad the robot has turned by odometry since the approach began; `nothing_to_try`
-  // is set when neither the view nor the photo's turn leaves anything to do.
-  std::vector<NormalisedWaypoint> servoWaypoints(double turned, bool& nothing_to_try) const;
-  // `model_distance`: the model's steps from the context to the goal's image, when known.
+  // Stage "arrival": whether the current frame shows the goal's image (arrival_evidence); says
+  // why in s.arrival. `model_distance`: the model's steps from the context to the goal's image,
+  // when known.
   bool confirmArrival(const std::vector<cv::Mat>& context, NavigatorStep& s,
                       std::optional<double> model_distance);
+  // The taught path's stage: the reference node's pose fixed by parallax, else its bearing.
+  std::optional<TaughtPathStep> trackTaughtPath(std::size_t i, const Frame& frame,
+                                                const std::vector<cv::Mat>& images,
+                                                NavigatorStep& s);
   std::optional<ParallaxFix> parallaxFix(std::size_t reference, const Frame& frame, Pose2& robot);
   // The newest earlier frame far enough from `frame` for structure from the robot's motion.
   const Frame* motionPartner(const Frame& frame, const Pose2& mount) const;
+  // rad from the goal node's heading to the photo's, when the photo was vouched for there.
+  std::optional<double> photoTurn() const;
 
   const TopoMap& map_;
   NodeImages& images_;
@@ -220,26 +235,23 @@ class Navigator {
   Localizer localizer_;
   VisualBearing bearing_;
   ViewCheck views_;
-  ViewCheck arrival_views_;
   GoalVoucher voucher_;
   ParallaxPose parallax_;
   TaughtPathTracker tracker_;
   PlaceVerifier verifier_;
   Planner planner_;
   ContextBuffer buffer_;
+  ProgressGate gate_;
+  ArrivalCheck arrival_;
+  FinalApproach approach_;
+  WaypointBlend blend_;
+  StepLimit limit_;
   NodeId goal_ = -1;
   cv::Mat goal_image_;
   // The nodes of the goal photo's place: a path may end at any, the cheapest is taken.
   std::vector<NodeId> goal_place_;
   std::vector<double> goal_place_turns_;  // rad, from each place node's heading to the photo's
-  // The current frame against the goal's image at the last arrival check.
-  std::optional<ViewComparison> goal_view_;
-  std::optional<ImageFeatures> goal_features_;  // of the goal's image, detected once per goal
   std::vector<NodeId> path_;
-  std::vector<double> path_arc_;  // metres along path_ to each node (recorded odometry)
-  // The progress gate: the path position it was anchored at, and odometry metres since.
-  std::optional<double> anchor_arc_;
-  double driven_ = 0;
   double since_fix_ = 0;  // odometry metres since the last localised step
   std::optional<Pose2> last_odometry_;
   // The parallax landmarks of the last (reference, second view) node pair.
@@ -252,13 +264,7 @@ class Navigator {
   // For the cautious start: whether a sideways fix was taken this run, and metres driven.
   bool fixed_this_run_ = false;
   double driven_this_run_ = 0;
-  // driven_this_run_ when the final approach began (near the goal, its image not in view).
-  std::optional<double> approach_start_;
-  double approach_start_yaw_ = 0;  // odometry yaw then
-  // rad: the goal node's taught heading less the robot's then (the taught path's estimate; 0
-  // without one), added to the photo's turn from its node when the view gives nothing to steer by.
-  double approach_heading_offset_ = 0;
-  bool looked_at_start_ = false;   // the first step's look for the goal in the frame was made
+  bool looked_at_start_ = false;  // the first step's look for the goal in the frame was made
 };
 
 }  // namespace gnm

@@ -173,6 +173,7 @@ class Loop {
       rec.verified = step.verified;
       rec.context_span = step.context_span;
       rec.compute_ms = compute_ms;
+      for (const StageDecision& d : step.decisions) rec.why.emplace_back(d.stage, d.decision);
 
       VelocityCommand cmd;
       bool finished = false;

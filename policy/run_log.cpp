@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <ctime>
 #include <opencv2/imgcodecs.hpp>
 
@@ -111,7 +112,24 @@ std::string RunLog::stepJson(const RunLogStep& s) {
   if (s.parallax_motion) j.field("parallax_motion", true);
   if (s.bridged) j.field("bridged", true);
   if (s.verified) j.field("verified", true);
-  j.field("context_span", s.context_span).field("compute_ms", s.compute_ms).endObject();
+  j.field("context_span", s.context_span).field("compute_ms", s.compute_ms);
+  if (!s.why.empty()) {
+    // One key a stage: where a stage decided twice (localise, then bridged), the last stands
+    // after the first, joined.
+    std::vector<std::pair<std::string, std::string>> joined;
+    for (const auto& [stage, decision] : s.why) {
+      auto it = std::find_if(joined.begin(), joined.end(),
+                             [&](const auto& e) { return e.first == stage; });
+      if (it == joined.end())
+        joined.emplace_back(stage, decision);
+      else
+        it->second += "; " + decision;
+    }
+    j.key("why").beginObject();
+    for (const auto& [stage, decision] : joined) j.field(stage, decision);
+    j.endObject();
+  }
+  j.endObject();
   return j.str();
 }
 
@@ -223,6 +241,9 @@ RunLogData RunLog::read(const fs::path& dir) {
     s.bridged = n["bridged"].as<bool>(false);
     s.verified = n["verified"].as<bool>(false);
     s.context_span = n["context_span"].as<double>(0);
+    if (const YAML::Node why = n["why"]; why && why.IsMap())
+      for (const auto& kv : why)
+        s.why.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
     s.compute_ms = n["compute_ms"].as<double>(0);
     d.steps.push_back(s);
   });

@@ -35,7 +35,9 @@ namespace gnm {
 //                  while lost and driving the taught path on odometry), verified (true when feature
 //                  matches overruled the model's place), context_span (seconds from the
 //                  context's oldest frame to its newest: more than context_size periods where
-//                  frames were dropped), compute_ms.
+//                  frames were dropped), compute_ms, why (an object: each navigator stage that
+//                  decided something this step, localise, verify, gate, plan, taught, arrival,
+//                  subgoal, approach, waypoints, limit, with its decision in words).
 //   events.jsonl   one JSON object an event: t, kind, message.
 //   frames/        (optional) NNNNNN.png, the camera frame of each step, by seq.
 //
@@ -83,6 +85,8 @@ struct RunLogStep {
   bool verified = false;             // feature matches overruled the model's place
   double context_span = 0;           // s, the context's oldest frame to its newest
   double compute_ms = 0;
+  // Each stage's decision this step, in the order they ran (stage, decision).
+  std::vector<std::pair<std::string, std::string>> why;
 };
 
 struct RunLogEvent {

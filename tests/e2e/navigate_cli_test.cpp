@@ -130,6 +130,16 @@ TEST(NavigateCli, WritesALogWithJsonEventsAndDrawsIt) {
   show = runGnm({"run", "info", (dir / "log").string(), "--json"});
   EXPECT_EQ(show.exit_code, 0) << show.out;
   EXPECT_TRUE(has(show.out, "\"steps\":" + std::to_string(d.steps.size()))) << show.out;
+  // Why it did what it did: every step that acted logged each stage's decision.
+  const RunLogStep& last = d.steps.back();
+  EXPECT_FALSE(last.why.empty());
+  bool localised = false;
+  for (const auto& [stage, decision] : last.why) localised |= stage == "localise";
+  EXPECT_TRUE(localised);
+  show = runGnm({"run", "info", (dir / "log").string(), "--at", std::to_string(last.t)});
+  EXPECT_EQ(show.exit_code, 0) << show.out;
+  EXPECT_TRUE(has(show.out, "localise")) << show.out;
+  EXPECT_TRUE(has(show.out, last.why.front().second.substr(0, 20))) << show.out;
   show = runGnm({"run", "show", dir.string(), "--out", (dir / "x.png").string()});
   EXPECT_EQ(show.exit_code, 2) << show.out;
   EXPECT_TRUE(has(show.out, "not a run log")) << show.out;

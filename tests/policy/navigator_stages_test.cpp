@@ -1,0 +1,209 @@
+// The navigator's stages one by one: the progress gate, the arrival check, the final approach,
+// the waypoint blend and the step limit, each on its own inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+
+#include "policy/stages/arrival_check.h"
+#include "policy/stages/final_approach.h"
+#include "policy/stages/progress_gate.h"
+#include "policy/stages/step_limit.h"
+#include "policy/stages/waypoint_blend.h"
+
+namespace gnm {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// One traversal of `n` nodes 1 m apart, ids 0..n-1.
+TopoMap straightRoute(int n) {
+  TopoMap map;
+  for (int k = 0; k < n; ++k) {
+    MapNode node;
+    node.id = k;
+    node.image = "images/" + std::to_string(k) + ".png";
+    node.odometry = Pose2(1.0 * k, 0, 0);
+    map.addNode(node);
+    if (k > 0) map.addEdge({k - 1, k, 1.0, EdgeKind::kTemporal, ""});
+  }
+  return map;
+}
+
+Localization at(NodeId node, double distance, std::vector<std::pair<NodeId, float>> scores = {}) {
+  Localization loc;
+  loc.node = node;
+  loc.distance = distance;
+  loc.scores = std::move(scores);
+  return loc;
+}
+
+TEST(ProgressGate, TheFirstEstimateAnchorsAndOneTooFarAheadIsHeldBack) {
+  const TopoMap map = straightRoute(6);
+  ProgressGate gate({.slack = 0.5});
+  gate.setPath(map, {0, 1, 2, 3, 4, 5});
+  EXPECT_DOUBLE_EQ(gate.arcs()[5], 5.0);
+  Localization first = at(1, 2.0);
+  EXPECT_FALSE(gate.hold(first));
+  gate.drove(0.3);
+  // Node 4 is 3 m along from the anchor; 0.3 m driven + 0.5 m slack allows node 1 only; node 2
+  // scored better than node 1 but is out of reach too.
+  Localization jump = at(4, 1.0, {{1, 5.0f}, {2, 3.0f}, {4, 1.0f}});
+  EXPECT_TRUE(gate.hold(jump));
+  EXPECT_EQ(*jump.node, 1);
+  EXPECT_DOUBLE_EQ(jump.distance, 5.0);
+}
+
+TEST(ProgressGate, LetsThroughWhatOdometryAllowsAndReanchorsBehind) {
+  const TopoMap map = straightRoute(6);
+  ProgressGate gate({.slack = 0.5});
+  gate.setPath(map, {0, 1, 2, 3, 4, 5});
+  Localization start = at(2, 1.0);
+  gate.hold(start);
+  gate.drove(1.7);
+  Localization ahead = at(4, 1.0);  // 2 m ahead, 1.7 + 0.5 allowed
+  EXPECT_FALSE(gate.hold(ahead));
+  Localization behind = at(1, 1.0);  // behind the anchor: the robot is there
+  EXPECT_FALSE(gate.hold(behind));
+  Localization jump = at(3, 1.0);  // 2 m from the new anchor, nothing driven since
+  EXPECT_TRUE(gate.hold(jump));
+  EXPECT_EQ(*jump.node, 1);  // nothing scored within reach: the farthest node that is
+}
+
+TEST(ProgressGate, OffAtZeroSlackAndOffThePath) {
+  const TopoMap map = straightRoute(6);
+  ProgressGate off({.slack = 0.0});
+  off.setPath(map, {0, 1, 2, 3, 4, 5});
+  Localization a = at(0, 1.0), b = at(5, 1.0);
+  EXPECT_FALSE(off.hold(a));
+  EXPECT_FALSE(off.hold(b));
+  ProgressGate gate({.slack = 0.5});
+  gate.setPath(map, {0, 1, 2});
+  Localization start = at(0, 1.0), elsewhere = at(5, 1.0);
+  gate.hold(start);
+  EXPECT_FALSE(gate.hold(elsewhere));  // not on the path: the navigator replans from there
+}
+
+// Random texture: plenty of ORB corners.
+cv::Mat texture(int seed) {
+  cv::Mat image(120, 160, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(image, image, {5, 5}, 1.2);
+  return image;
+}
+
+TEST(ArrivalCheck, TheSameViewIsReachedAnotherIsNotAndBareViewsAskTheModel) {
+  const FeatureMatcher matcher(CameraConfig{});
+  ArrivalCheck check(matcher, {});
+  int asked = 0;
+  auto model = [&] {
+    ++asked;
+    return 1.0;
+  };
+  std::string why;
+  const cv::Mat goal = texture(1);
+  EXPECT_TRUE(check.check(goal.clone(), goal, model, why));
+  EXPECT_NE(why.find("shows the goal's image"), std::string::npos) << why;
+  ASSERT_TRUE(check.lastView());
+  EXPECT_TRUE(check.lastView()->same_place);
+  EXPECT_FALSE(check.check(texture(2), goal, model, why));
+  EXPECT_NE(why.find("does not show"), std::string::npos) << why;
+  EXPECT_EQ(asked, 0);  // textured views: geometry decides, never the model
+
+  const cv::Mat bare(120, 160, CV_8UC3, cv::Scalar(90, 90, 90));
+  check.forgetGoal();
+  EXPECT_FALSE(check.lastView());
+  EXPECT_TRUE(check.check(bare, bare, model, why));  // the model says 1 step, under 3
+  EXPECT_EQ(asked, 1);
+  EXPECT_NE(why.find("too little texture"), std::string::npos) << why;
+  EXPECT_FALSE(check.check(
+      bare, bare, [] { return 5.0; }, why));
+}
+
+ViewComparison viewWith(int consistent, int matches, double yaw, double scale) {
+  ViewComparison v;
+  v.consistent = consistent;
+  v.matches = matches;
+  v.yaw = yaw;
+  v.scale = scale;
+  v.textured = true;
+  return v;
+}
+
+TEST(FinalApproach, ServoesTurningFirstThenForwardWhileThePhotoLooksSmaller) {
+  FinalApproach approach;
+  approach.begin(0.0, 0.0, 0.0);
+  const auto turn = approach.propose(0.1, 0.0, viewWith(20, 30, 30 * kDeg, 0.9), std::nullopt);
+  ASSERT_FALSE(turn.give_up);
+  ASSERT_EQ(turn.waypoints.size(), 5u);
+  EXPECT_LT(std::hypot(turn.waypoints.back().x, turn.waypoints.back().y), 0.1);  // in place
+  EXPECT_NEAR(std::atan2(turn.waypoints.back().sin_yaw, turn.waypoints.back().cos_yaw), 30 * kDeg,
+              1e-9);
+  const auto forward = approach.propose(0.1, 0.0, viewWith(20, 30, 2 * kDeg, 0.9), std::nullopt);
+  EXPECT_FALSE(forward.give_up);
+  EXPECT_NEAR(forward.waypoints.back().x, 1.0, 0.01);
+  // Aligned and the scene already as big as in the photo, and still not the same view.
+  EXPECT_TRUE(approach.propose(0.1, 0.0, viewWith(20, 30, 2 * kDeg, 1.1), std::nullopt).give_up);
+}
+
+TEST(FinalApproach, WithoutAViewItTurnsToThePhotosHeadingByOdometryThenGivesUp) {
+  FinalApproach approach;
+  approach.begin(2.0, 1.0, 0.1);  // facing 0.1 rad right of the goal node's heading
+  const double photo_turn = 40 * kDeg;
+  const auto p = approach.propose(2.0, 1.0, std::nullopt, photo_turn);
+  ASSERT_FALSE(p.give_up);
+  EXPECT_NEAR(std::atan2(p.waypoints.back().sin_yaw, p.waypoints.back().cos_yaw), photo_turn + 0.1,
+              1e-9);
+  // Turned by odometry as far as the photo's heading: nothing left to try.
+  EXPECT_TRUE(approach.propose(2.0, 1.0 + photo_turn + 0.1, std::nullopt, photo_turn).give_up);
+  // No photo turn and too few matches: the GNM's waypoints approach (empty proposal).
+  const auto gnm = approach.propose(2.0, 1.0, viewWith(2, 5, 0, 1), std::nullopt);
+  EXPECT_FALSE(gnm.give_up);
+  EXPECT_TRUE(gnm.waypoints.empty());
+  // Matches but none agreeing, and nothing else to go by: give up.
+  EXPECT_TRUE(approach.propose(2.0, 1.0, viewWith(2, 20, 0, 1), std::nullopt).give_up);
+  // The distance limit ends it whatever the view says.
+  EXPECT_TRUE(approach.propose(2.7, 1.0, viewWith(20, 30, 30 * kDeg, 0.9), std::nullopt).give_up);
+}
+
+TEST(WaypointBlend, TurnsByTheBearingAndBlendsPositionsAndHeadings) {
+  std::vector<NormalisedWaypoint> gnm = {{1, 0, 1, 0}, {2, 0, 1, 0}};
+  WaypointBlend::turn(gnm, 90 * kDeg);
+  EXPECT_NEAR(gnm[1].x, 0.0, 1e-12);
+  EXPECT_NEAR(gnm[1].y, 2.0, 1e-12);
+  EXPECT_NEAR(gnm[1].sin_yaw, 1.0, 1e-12);
+  const std::vector<NormalisedWaypoint> taught = {{1, 0, 1, 0}, {2, 0, 1, 0}, {3, 0, 1, 0}};
+  WaypointBlend::blend(gnm, taught, 0.5);
+  ASSERT_EQ(gnm.size(), 2u);  // as many as both have
+  EXPECT_NEAR(gnm[1].x, 1.0, 1e-12);
+  EXPECT_NEAR(gnm[1].y, 1.0, 1e-12);
+  EXPECT_NEAR(std::atan2(gnm[1].sin_yaw, gnm[1].cos_yaw), 45 * kDeg, 1e-12);
+  std::vector<NormalisedWaypoint> same = {{1, 1, 1, 0}};
+  WaypointBlend::blend(same, taught, 0.0);
+  EXPECT_EQ(same[0].y, 1.0);  // weight 0: the GNM's alone
+  const WaypointBlend blend({.bearing_gain = 0.5, .taught_path_weight = 1.0});
+  EXPECT_DOUBLE_EQ(blend.turnFor(0.2), 0.1);
+  EXPECT_FALSE(blend.wantsBearing(1.0));  // the taught path alone: no bearing to measure
+  EXPECT_TRUE(blend.wantsBearing(0.0));
+}
+
+TEST(StepLimit, CapsTheSpeedKeepingTheCurvatureAndHalvesItWhileCautious) {
+  const StepLimit limit({.max_step = 0.25, .cautious_start = 0.5});
+  const VelocityCommand fast{2.0, 0.0, 1.0};
+  const VelocityCommand capped = limit.limit(fast, 4.0, false);  // 0.25 m x 4 Hz = 1 m/s
+  EXPECT_DOUBLE_EQ(capped.v, 1.0);
+  EXPECT_DOUBLE_EQ(capped.w, 0.5);
+  EXPECT_DOUBLE_EQ(limit.limit(fast, 4.0, true).v, 0.5);
+  const VelocityCommand slow{0.2, 0.0, 0.3};
+  EXPECT_DOUBLE_EQ(limit.limit(slow, 4.0, false).w, 0.3);
+  EXPECT_TRUE(limit.cautious(false, false, 0.2));   // not yet fixed, under 0.5 m
+  EXPECT_FALSE(limit.cautious(false, false, 0.6));  // driven past the cautious start
+  EXPECT_FALSE(limit.cautious(false, true, 0.2));   // fixed against the map
+  EXPECT_TRUE(limit.cautious(true, true, 5.0));     // approaching
+  EXPECT_DOUBLE_EQ(StepLimit({.max_step = 0.0}).limit(fast, 4.0, true).v, 2.0);  // no cap
+}
+
+}  // namespace
+}  // namespace gnm
