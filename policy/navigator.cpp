@@ -54,6 +54,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.bridge_lost = 0.0;
   o.verify_matches = 0;
   o.parallax_fix = false;
+  o.start_search_turn = 0.0;
   return o;
 }
 
@@ -76,11 +77,15 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
       planner_(map),
       buffer_(model.contextLength() - 1, 1.0 / robot.frame_rate, options.context_slot_tolerance),
       gate_({.slack = options.progress_slack}),
+      subgoals_({.close_threshold = options.close_threshold,
+                 .ahead = options.subgoal_ahead,
+                 .advance_when_near = options.advance_on_subgoal_distance}),
       arrival_(bearing_.matcher(),
                {.views = options.arrival_views, .goal_threshold = options.goal_threshold}),
       blend_(
           {.bearing_gain = options.bearing_gain, .taught_path_weight = options.taught_path_weight}),
-      limit_({.max_step = options.max_step, .cautious_start = options.cautious_start}) {
+      limit_({.max_step = options.max_step, .cautious_start = options.cautious_start}),
+      search_({.max_turn = options.start_search_turn}) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
   if (!(options_.close_threshold > 0) || !(options_.goal_threshold > 0))
     throw std::invalid_argument("Navigator: close and goal thresholds must be > 0");
@@ -135,6 +140,7 @@ void Navigator::reset() {
   fixed_this_run_ = false;
   driven_this_run_ = 0;
   approach_.reset();
+  search_.reset();
   looked_at_start_ = false;
 }
 
@@ -208,8 +214,34 @@ NavigatorStep Navigator::step(const Frame& frame) {
         localizer_.setEstimate(start.node);
         s.decide("start",
                  "the first frame shares its view with node " + std::to_string(start.node));
+      } else if (search_.possible(robot_) && start.verdict != GoalVouch::Verdict::kModelOnly) {
+        // Facing a way the map has no single view of: look around before driving on a guess.
+        // (A view too bare to judge is left to the model: turning finds no texture.)
+        search_.begin(frame.odometry.yaw());
+        s.decide("search",
+                 "the first frame shares its view with no single place of the map: turning in "
+                 "place to look for one");
       }
     }
+  } else if (search_.active()) {
+    const GoalVouch seen = voucher_.vouch(images.back());
+    if (seen.verdict == GoalVouch::Verdict::kVouched) {
+      search_.stop();
+      localizer_.setEstimate(seen.node);
+      s.decide("search", "node " + std::to_string(seen.node) +
+                             fmt(" shares the view, after turning %.0f deg",
+                                 search_.turned() * 180 / std::numbers::pi));
+    }
+  }
+  if (search_.active()) {
+    if (const auto turn = search_.turn(frame.odometry.yaw(), robot_)) {
+      s.command = *turn;
+      s.decide("search", fmt("turned %.0f deg, no place of the map shares the view yet",
+                             search_.turned() * 180 / std::numbers::pi));
+      return s;
+    }
+    s.decide("search",
+             "turned a full circle without a view the map knows: going on the model's guess");
   }
 
   // Stages localise, verify, gate.
@@ -318,19 +350,13 @@ NavigatorStep Navigator::step(const Frame& frame) {
       return s;
     }
   } else {
-    std::size_t target = std::min(i + static_cast<std::size_t>(std::max(0, options_.subgoal_ahead)),
-                                  path_.size() - 1);
-    if (options_.subgoal_ahead == 0 && loc.distance < options_.close_threshold &&
-        target + 1 < path_.size())
-      ++target;
-    p = model_.predict(images, images_.get(map_.node(path_[target])));
-    checkPrediction(p);
-    if (options_.advance_on_subgoal_distance && p.distance < options_.close_threshold &&
-        target + 1 < path_.size()) {
-      ++target;
-      p = model_.predict(images, images_.get(map_.node(path_[target])));
-      checkPrediction(p);
-    }
+    const auto choice =
+        subgoals_.select(i, path_.size(), loc.distance, [&](std::size_t k) -> double {
+          p = model_.predict(images, images_.get(map_.node(path_[k])));
+          checkPrediction(p);
+          return p.distance;
+        });
+    const std::size_t target = choice.index;
     s.subgoal = path_[target];
     s.subgoal_distance = p.distance;
     target_image = images_.get(map_.node(path_[target]));

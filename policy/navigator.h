@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <numbers>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
@@ -21,7 +22,9 @@
 #include "policy/stages/arrival_check.h"
 #include "policy/stages/final_approach.h"
 #include "policy/stages/progress_gate.h"
+#include "policy/stages/start_search.h"
 #include "policy/stages/step_limit.h"
+#include "policy/stages/subgoal_selector.h"
 #include "policy/stages/waypoint_blend.h"
 #include "policy/taught_path.h"
 #include "policy/view_check.h"
@@ -96,6 +99,11 @@ struct NavigatorOptions {
   // sideways fix against a map image, for at most this many metres, half max_step a period
   // (0: off). A start off the taught line is measured, and corrected, before it is driven far.
   double cautious_start = 0.5;  // m
+  // A run whose first frame shares its view with no single place of the map (GoalVoucher, as a
+  // goal photo would be placed) turns in place looking for one, for at most this many radians,
+  // before it drives on the model's guess (StartSearch; 0: off). Robots that cannot turn in
+  // place do not.
+  double start_search_turn = 2 * std::numbers::pi;
   // While the localiser is lost, keep driving the taught path on odometry alone for up to this
   // many metres since the last localised step (0: stop at once; the safety monitor counts the
   // lost steps after that). Bridges short dropouts: glare, a passer-by, a moved camera.
@@ -242,10 +250,12 @@ class Navigator {
   Planner planner_;
   ContextBuffer buffer_;
   ProgressGate gate_;
+  SubgoalSelector subgoals_;
   ArrivalCheck arrival_;
   FinalApproach approach_;
   WaypointBlend blend_;
   StepLimit limit_;
+  StartSearch search_;
   NodeId goal_ = -1;
   cv::Mat goal_image_;
   // The nodes of the goal photo's place: a path may end at any, the cheapest is taken.

@@ -76,6 +76,7 @@ NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
                   "parallax_fix",
                   "max_step",
                   "cautious_start",
+                  "start_search_turn",
                   "bridge_lost",
                   "verify_matches",
                   "context_slot_tolerance"});
@@ -101,6 +102,8 @@ NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
   o.parallax_fix = root.booleanOr("parallax_fix", o.parallax_fix);
   o.max_step = root.numberOr("max_step", o.max_step, NumberRange::closed(0, 100));
   o.cautious_start = root.numberOr("cautious_start", o.cautious_start, NumberRange::closed(0, 100));
+  o.start_search_turn =
+      root.numberOr("start_search_turn", o.start_search_turn, NumberRange::closed(0, 100));
   o.bridge_lost = root.numberOr("bridge_lost", o.bridge_lost, NumberRange::closed(0, 1000));
   o.verify_matches =
       root.integerOr("verify_matches", o.verify_matches, NumberRange::closed(0, 10000));

@@ -15,6 +15,8 @@ weak_localisation_above: 10.0 # steps: a weaker estimate is not trusted to re-an
 parallax_fix: true            # fix the pose sideways from two node images
 max_step: 0.25                # m per control period at most (0: no cap)
 cautious_start: 0.5           # m driven at half the cap until the first sideways fix
+start_search_turn: 6.283185   # rad turned in place at most, looking for a view the map knows,
+                              # when the first frame shows no single place of it (0: off)
 bridge_lost: 1.5              # m driven on odometry while lost
 verify_matches: 30            # feature matches that overrule the model's place (0: off)
 context_slot_tolerance: 1.5   # frame periods a context slot may be off (dropped frames)

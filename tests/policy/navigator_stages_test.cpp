@@ -9,7 +9,9 @@
 #include "policy/stages/arrival_check.h"
 #include "policy/stages/final_approach.h"
 #include "policy/stages/progress_gate.h"
+#include "policy/stages/start_search.h"
 #include "policy/stages/step_limit.h"
+#include "policy/stages/subgoal_selector.h"
 #include "policy/stages/waypoint_blend.h"
 
 namespace gnm {
@@ -203,6 +205,70 @@ TEST(StepLimit, CapsTheSpeedKeepingTheCurvatureAndHalvesItWhileCautious) {
   EXPECT_FALSE(limit.cautious(false, true, 0.2));   // fixed against the map
   EXPECT_TRUE(limit.cautious(true, true, 5.0));     // approaching
   EXPECT_DOUBLE_EQ(StepLimit({.max_step = 0.0}).limit(fast, 4.0, true).v, 2.0);  // no cap
+}
+
+TEST(SubgoalSelector, OneAheadAndOneMoreWhenTheModelSaysItIsNear) {
+  const SubgoalSelector ours;  // one ahead, advance when near
+  std::vector<std::size_t> asked;
+  auto far = [&](std::size_t k) {
+    asked.push_back(k);
+    return 6.0;
+  };
+  EXPECT_EQ(ours.select(2, 10, 1.0, far).index, 3u);
+  EXPECT_EQ(asked, std::vector<std::size_t>({3}));
+  asked.clear();
+  auto near = [&](std::size_t k) {
+    asked.push_back(k);
+    return k == 3 ? 1.0 : 4.0;
+  };
+  const auto choice = ours.select(2, 10, 1.0, near);
+  EXPECT_EQ(choice.index, 4u);
+  EXPECT_DOUBLE_EQ(choice.distance, 4.0);
+  EXPECT_EQ(asked, std::vector<std::size_t>({3, 4}));  // the last answer is the chosen node's
+  EXPECT_EQ(ours.select(9, 10, 1.0, near).index, 9u);  // the path's end stays the subgoal
+}
+
+TEST(SubgoalSelector, TheAuthorsRuleSteersAtTheEstimateUntilItIsNear) {
+  const SubgoalSelector authors({.close_threshold = 3.0, .ahead = 0, .advance_when_near = false});
+  auto near = [](std::size_t) { return 1.0; };
+  EXPECT_EQ(authors.select(2, 10, 5.0, near).index, 2u);  // the estimate, not yet near
+  EXPECT_EQ(authors.select(2, 10, 2.0, near).index, 3u);  // near it: the next
+  EXPECT_EQ(authors.select(9, 10, 2.0, near).index, 9u);
+}
+
+TEST(StartSearch, TurnsLeftUntilAFullCircleByOdometry) {
+  RobotConfig robot;
+  robot.max_w = 1.0;
+  robot.frame_rate = 4.0;
+  StartSearch search;
+  EXPECT_TRUE(search.possible(robot));
+  search.begin(3.0);
+  double yaw = 3.0;
+  int steps = 0;
+  while (const auto c = search.turn(yaw, robot)) {
+    EXPECT_DOUBLE_EQ(c->w, 0.5);
+    EXPECT_EQ(c->v, 0.0);
+    yaw = std::remainder(yaw + 0.5 / robot.frame_rate, 2 * std::numbers::pi);  // it turned
+    ASSERT_LT(++steps, 100);
+  }
+  EXPECT_FALSE(search.active());
+  EXPECT_NEAR(search.turned(), 2 * std::numbers::pi, 0.13);  // across the wrap at pi too
+  robot.drive = DriveType::kAckermann;
+  EXPECT_FALSE(search.possible(robot));
+  EXPECT_FALSE(StartSearch({.max_turn = 0}).possible(RobotConfig{}));
+}
+
+TEST(StartSearch, GivesUpWhenOdometryNeverSeesTheTurn) {
+  RobotConfig robot;
+  robot.max_w = 1.0;
+  robot.frame_rate = 4.0;
+  StartSearch search;
+  search.begin(0.0);
+  int steps = 0;
+  while (search.turn(0.0, robot)) ASSERT_LT(++steps, 1000);
+  // A full turn takes 2 pi / 0.5 rad/s x 4 Hz = 50 steps; twice that at most.
+  EXPECT_LE(steps, 101);
+  EXPECT_GE(steps, 99);
 }
 
 }  // namespace

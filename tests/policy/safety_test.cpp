@@ -28,12 +28,13 @@ class WildController : public WaypointController {
 
 struct Scene {
   explicit Scene(std::vector<Place> robot_places = eastward(0, 0, 12),
-                 RobotConfig cfg = testRobot(), const WaypointController* c = nullptr)
+                 RobotConfig cfg = testRobot(), const WaypointController* c = nullptr,
+                 NavigatorOptions nav_options = {})
       : robot(cfg, std::move(robot_places)), authors(2) {
     ids = fake.addTraversal(eastward(0, 0, 12));
     embeddings = std::make_unique<NodeEmbeddings>(model, fake.map, fake.images);
     nav = std::make_unique<Navigator>(fake.map, fake.images, model, *embeddings, c ? *c : authors,
-                                      robot.config());
+                                      robot.config(), nav_options);
     nav->setGoal(ids.back());
     options.safety.time_limit = 120;
     options.on_event = [this](const RunLogEvent& e) { events.push_back(e.kind); };
@@ -117,8 +118,15 @@ TEST(Safety, WaypointsThatTurnNaNMidRunStopTheRobot) {
   EXPECT_EQ(s.robot.calls.back(), 's');
 }
 
+NavigatorOptions withoutStartSearch() {
+  NavigatorOptions o;
+  o.start_search_turn = 0;
+  return o;
+}
+
 TEST(Safety, LostTurnsInPlaceThenGivesUp) {
-  Scene s(northward(50, 50, 5));  // nothing there looks like the map
+  // Nothing there looks like the map; the start's own search is the next test's.
+  Scene s(northward(50, 50, 5), testRobot(), nullptr, withoutStartSearch());
   s.options.safety.lost_steps = 4;
   s.options.safety.recovery_steps = 6;
   const NavigationResult r = s.run();
@@ -131,6 +139,27 @@ TEST(Safety, LostTurnsInPlaceThenGivesUp) {
   }
   EXPECT_EQ(turning, 6);  // the recovery motion, recovery_steps of it
   EXPECT_EQ(s.robot.calls.back(), 's');
+}
+
+TEST(Safety, AStartThatShowsNoPlaceOfTheMapTurnsToLookBeforeAnythingElse) {
+  Scene with(northward(50, 50, 5));
+  with.options.safety.lost_steps = 4;
+  with.options.safety.recovery_steps = 6;
+  EXPECT_EQ(with.run().outcome, RunOutcome::kLost);
+  Scene without(northward(50, 50, 5), testRobot(), nullptr, withoutStartSearch());
+  without.options.safety.lost_steps = 4;
+  without.options.safety.recovery_steps = 6;
+  without.run();
+  auto turning = [](const Scene& s) {
+    int n = 0;
+    for (const auto& c : s.robot.commands) {
+      EXPECT_EQ(c.v, 0.0);  // it never drove on a guess
+      n += c.w > 0;
+    }
+    return n;
+  };
+  EXPECT_GT(turning(with), turning(without) + 6);  // the search came first, then the recovery
+  EXPECT_EQ(with.robot.calls.back(), 's');
 }
 
 TEST(Safety, LostAckermannBacksUpInstead) {
