@@ -69,6 +69,10 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     const MapNode& p = map_.node(*previous);
     if (p.odometry) before_first_ = p.odometry->distanceTo(*map_.node(path.front()).odometry);
   }
+  // Where each node's image was taken, in the path's frame; nodes_ is the line replayed, which
+  // differs from it only where a link joins a node that lies behind (below).
+  Pose2 taken = nodes_.front();
+  bool joining = false;
   for (std::size_t k = 1; k < path.size(); ++k) {
     const MapNode& a = map_.node(path[k - 1]);
     const MapNode& b = map_.node(path[k]);
@@ -81,13 +85,24 @@ void TaughtPathTracker::setPath(const std::vector<NodeId>& path) {
     } else if (const MapEdge* e = map_.findEdge(a.id, b.id); e && e->pose) {
       step = e->pose->to_in_from;
     }
-    const double length = step.translation().norm();
     // A path that runs a traversal backwards faces away from its images: not replayable.
-    if (same && length > kMinSegment && step.x() < 0) {
+    if (same && step.translation().norm() > kMinSegment && step.x() < 0) {
       available_ = false;
       return;
     }
-    nodes_[k] = nodes_[k - 1] * step;
+    taken = taken * step;
+    nodes_[k] = taken;
+    // A link to a node a little behind (the other traversal's node nearest this place was taken
+    // before it): the line does not double back to it, which would leave the robot turning in
+    // place toward a point behind it. It joins the other traversal here, sideways as measured,
+    // and so for that traversal's next nodes while they are still behind.
+    const Pose2 in_previous = nodes_[k - 1].relative(taken);
+    joining = (!same || joining) && in_previous.x() < 0;
+    if (joining)
+      nodes_[k] =
+          Pose2((nodes_[k - 1] * Pose2(0, in_previous.y(), 0)).translation().x(),
+                (nodes_[k - 1] * Pose2(0, in_previous.y(), 0)).translation().y(), taken.yaw());
+    const double length = (nodes_[k].translation() - nodes_[k - 1].translation()).norm();
     arc_[k] = arc_[k - 1] + length;
     const double dt = std::abs(b.time - a.time);
     if (same && dt > 1e-3 && length > kMinSegment) speed_[k] = std::min(robot_.max_v, length / dt);

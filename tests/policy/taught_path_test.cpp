@@ -369,6 +369,28 @@ TEST(TaughtPath, ALinkWithAPoseContinuesThroughIt) {
   EXPECT_NEAR(tracker.propose(5)->remaining, 1.2, 1e-9);  // 0.3 + 0.5 (the link) + 0.4
 }
 
+TEST(TaughtPath, ALinkToANodeBehindDoesNotDoubleBack) {
+  TopoMap map = straightMap(3, 0);
+  addSecondTraversal(map);
+  // The other traversal's node nearest this place was taken 0.13 m behind node 2, 0.02 m to its
+  // left; its next node, 0.2 m on, is then 0.07 m ahead.
+  MapEdge link{2, 10, 1.0, EdgeKind::kLinked, "m"};
+  link.pose = EdgePose{Pose2(-0.13, 0.02, 0.0), 0.01, 0.01};
+  map.addEdge(link);
+  TaughtPathTracker tracker(map, robot());
+  tracker.setPath({0, 1, 2, 10, 11, 12});
+  ASSERT_TRUE(tracker.available());
+  tracker.predict(2, Pose2());           // between nodes 1 and 2
+  tracker.predict(2, Pose2(0.1, 0, 0));  // at node 2 by odometry
+  const auto step = tracker.propose(5);
+  ASSERT_TRUE(step.has_value());
+  // 0.27 m of the second traversal ahead (0.4 m less the 0.13 m it started behind), and the
+  // 0.02 m sideways; never back to node 10.
+  EXPECT_NEAR(step->remaining, 0.02 + 0.27, 1e-6);
+  for (const NormalisedWaypoint& w : step->waypoints) EXPECT_GE(w.x, 0.0);
+  EXPECT_GT(step->waypoints.back().x, 0.5);
+}
+
 TEST(TaughtPath, SaysTheTurnThatFacesTheWayTheLastNodeWasTaught) {
   TopoMap map = straightMap(3, 0);
   TaughtPathTracker tracker(map, robot());
