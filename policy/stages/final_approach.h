@@ -19,16 +19,19 @@ struct FinalApproachOptions {
 
 // Stage "approach" of the navigator: near the goal by the map, not by the frame. A visual servo
 // on the goal's image closes in: it turns in place until the view's turn is under `aligned`,
-// then goes forward while the scene looks smaller than in the photo. Where too few matches
-// agree to steer by, it turns to the heading the photo was taken at (measured against its
-// node's when it was vouched) by odometry. It gives up after max_metres, or when nothing is
-// left to try; the robot then stops and says so.
+// then goes forward while the scene looks smaller than in the photo. Where too few matches agree to
+// steer by, it turns by odometry to where the last view that did said the photo faces, or else to
+// the heading the photo was taken at (measured against its node's when it was vouched). It gives up
+// after max_metres, or when nothing is left to try; the robot then stops and says so.
 class FinalApproach {
  public:
   using Options = FinalApproachOptions;
   explicit FinalApproach(Options options = {}) : options_(options) {}
 
-  void reset() { start_.reset(); }
+  void reset() {
+    start_.reset();
+    view_heading_.reset();
+  }
   bool started() const { return start_.has_value(); }
   // The approach begins (once): metres driven this run, odometry yaw, and the robot's heading
   // less the goal node's as the taught path estimates it (0 without one).
@@ -41,7 +44,7 @@ class FinalApproach {
   // `view`: the frame against the goal's image at the last arrival check; `photo_turn`: rad
   // from the goal node's heading to the photo's (nullopt: unknown).
   Proposal propose(double driven, double yaw, const std::optional<ViewComparison>& view,
-                   std::optional<double> photo_turn) const;
+                   std::optional<double> photo_turn);
 
  private:
   std::vector<NormalisedWaypoint> arc(double yaw, double reach) const;
@@ -50,6 +53,7 @@ class FinalApproach {
   std::optional<double> start_;  // metres driven this run when it began
   double start_yaw_ = 0;
   double heading_offset_ = 0;
+  std::optional<double> view_heading_;  // odometry yaw that faces the photo, by the last view
 };
 
 }  // namespace gnm

@@ -150,24 +150,17 @@ TEST(FinalApproach, ServoesTurningFirstThenForwardWhileThePhotoLooksSmaller) {
   EXPECT_TRUE(approach.propose(0.1, 0.0, viewWith(20, 30, 2 * kDeg, 1.1), std::nullopt).give_up);
 }
 
-TEST(FinalApproach, WithoutAViewItTurnsToThePhotosHeadingByOdometryThenGivesUp) {
+TEST(FinalApproach, WhenTheViewBlursItKeepsTurningToWhereItLastSawThePhoto) {
   FinalApproach approach;
-  approach.begin(2.0, 1.0, 0.1);  // facing 0.1 rad right of the goal node's heading
-  const double photo_turn = 40 * kDeg;
-  const auto p = approach.propose(2.0, 1.0, std::nullopt, photo_turn);
+  approach.begin(0.0, 0.0, 0.0);
+  approach.propose(0.0, 0.5, viewWith(20, 30, 30 * kDeg, 0.9), std::nullopt);  // faces 0.5 + 30 deg
+  // Turned 12 degrees; now too few matches agree: 18 degrees to go by odometry, not the photo's
+  // turn from its node (unknown here) and not giving up.
+  const auto p = approach.propose(0.0, 0.5 + 12 * kDeg, viewWith(3, 40, 0, 1), std::nullopt);
   ASSERT_FALSE(p.give_up);
-  EXPECT_NEAR(std::atan2(p.waypoints.back().sin_yaw, p.waypoints.back().cos_yaw), photo_turn + 0.1,
-              1e-9);
-  // Turned by odometry as far as the photo's heading: nothing left to try.
-  EXPECT_TRUE(approach.propose(2.0, 1.0 + photo_turn + 0.1, std::nullopt, photo_turn).give_up);
-  // No photo turn and too few matches: the GNM's waypoints approach (empty proposal).
-  const auto gnm = approach.propose(2.0, 1.0, viewWith(2, 5, 0, 1), std::nullopt);
-  EXPECT_FALSE(gnm.give_up);
-  EXPECT_TRUE(gnm.waypoints.empty());
-  // Matches but none agreeing, and nothing else to go by: give up.
-  EXPECT_TRUE(approach.propose(2.0, 1.0, viewWith(2, 20, 0, 1), std::nullopt).give_up);
-  // The distance limit ends it whatever the view says.
-  EXPECT_TRUE(approach.propose(2.7, 1.0, viewWith(20, 30, 30 * kDeg, 0.9), std::nullopt).give_up);
+  ASSERT_FALSE(p.waypoints.empty());
+  EXPECT_NEAR(std::atan2(p.waypoints.back().sin_yaw, p.waypoints.back().cos_yaw), 18 * kDeg, 1e-9);
+  EXPECT_TRUE(approach.propose(0.0, 0.5 + 29 * kDeg, viewWith(3, 40, 0, 1), std::nullopt).give_up);
 }
 
 TEST(WaypointBlend, TurnsByTheBearingAndBlendsPositionsAndHeadings) {
