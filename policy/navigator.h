@@ -35,15 +35,17 @@
 
 namespace gnm {
 
+// The navigator's options, flat as in its YAML file (examples/navigator/default.yaml); the
+// defaults are the stages' own (policy/stages/), which the navigator builds from these.
 struct NavigatorOptions {
   NavigatorOptions();
   LocalizerOptions localizer;
   // The authors' close_threshold (model steps): a subgoal this near is passed for the next one.
-  double close_threshold = 3.0;
+  double close_threshold = SubgoalSelectorOptions{}.close_threshold;
   // Near the goal: localised at the goal node (or, for an image goal, predicted to be this near
   // the goal image) with the predicted distance under this many steps. Near is not reached:
   // see arrival_evidence.
-  double goal_threshold = 3.0;
+  double goal_threshold = ArrivalCheckOptions{}.goal_threshold;
   // Where a goal photo was taken in the map, and whether it is there at all (GoalVoucher).
   GoalVouchOptions goal_vouch;
   // Feature geometry between two views (ViewCheck): the goal photo against node images.
@@ -60,26 +62,26 @@ struct NavigatorOptions {
   bool arrival_evidence = true;
   // Pass the chosen subgoal too when the model says it is already under close_threshold (one
   // step further along the path than the authors go).
-  bool advance_on_subgoal_distance = true;
+  bool advance_on_subgoal_distance = SubgoalSelectorOptions{}.advance_when_near;
   // Steer toward the node this many places after the estimate on the path: the estimate is
   // where the robot is, the next node where it goes. 0 is the authors' rule (the estimate until
   // it is predicted under close_threshold, then the next).
-  int subgoal_ahead = 1;
+  int subgoal_ahead = SubgoalSelectorOptions{}.ahead;
   // Temporal consistency from odometry (never ground truth): along the path, the estimate may
   // run ahead of where it last was by at most the odometry distance driven since plus this many
   // metres (path lengths from the nodes' recorded odometry, linked edges counting 0). The model
   // alone lets the estimate jump several nodes ahead, and a subgoal far ahead cuts corners into
   // door frames. 0 turns it off (the authors' recipe has nothing like it).
-  double progress_slack = 0.5;
+  double progress_slack = ProgressGateOptions{}.slack;
   // Turn the GNM's waypoints by the visual bearing to the subgoal image (VisualBearing: the
   // heading change that matched features imply), times this gain; 0 turns it off. A sim-trained
   // waypoint head can be nearly blind to the goal (it learns to continue the context's motion);
   // the bearing keeps the robot on the taught heading while the model sets the pace.
-  double bearing_gain = 1.0;
+  double bearing_gain = WaypointBlendOptions{}.bearing_gain;
   // Blend of the waypoints: this share from the taught path (TaughtPathTracker: the recorded
   // odometry's shape and speed, replayed from the dead-reckoned pose), the rest from the GNM.
   // Where the path has no recorded odometry the GNM's waypoints are used alone. 0: GNM only.
-  double taught_path_weight = 1.0;
+  double taught_path_weight = WaypointBlendOptions{}.taught_path_weight;
   TaughtPathOptions taught;
   // A localiser estimate whose predicted distance is above this many steps is weak: the model
   // put even the best node far away (with gnm_sim, a nominal camera's median is 2.7 steps and
@@ -94,16 +96,16 @@ struct NavigatorOptions {
   // At most this many metres per control period (0: no cap). The loop sees one frame a period;
   // a robot that moves farther than this between frames outruns its own localisation (a Jackal
   // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
-  double max_step = 0.25;
+  double max_step = StepLimitOptions{}.max_step;
   // A run starts where the robot was put, which the map has not confirmed: until the first
   // sideways fix against a map image, for at most this many metres, half max_step a period
   // (0: off). A start off the taught line is measured, and corrected, before it is driven far.
-  double cautious_start = 0.5;  // m
+  double cautious_start = StepLimitOptions{}.cautious_start;  // m
   // A run whose first frame shares its view with no single place of the map (GoalVoucher, as a
   // goal photo would be placed) turns in place looking for one, for at most this many radians,
   // before it drives on the model's guess (StartSearch; 0: off). Robots that cannot turn in
   // place do not.
-  double start_search_turn = 2 * std::numbers::pi;
+  double start_search_turn = StartSearchOptions{}.max_turn;
   // While the localiser is lost, keep driving the taught path on odometry alone for up to this
   // many metres since the last localised step (0: stop at once; the safety monitor counts the
   // lost steps after that). Bridges short dropouts: glare, a passer-by, a moved camera.
