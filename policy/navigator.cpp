@@ -50,6 +50,7 @@ NavigatorOptions NavigatorOptions::authors() {
   o.bearing_gain = 0.0;
   o.taught_path_weight = 0.0;
   o.max_step = 0.0;
+  o.max_turn_step = 0.0;
   o.cautious_start = 0.0;
   o.bridge_lost = 0.0;
   o.verify_matches = 0;
@@ -84,7 +85,9 @@ Navigator::Navigator(const TopoMap& map, NodeImages& images, NavigatorModel& mod
                {.views = options.arrival_views, .goal_threshold = options.goal_threshold}),
       blend_(
           {.bearing_gain = options.bearing_gain, .taught_path_weight = options.taught_path_weight}),
-      limit_({.max_step = options.max_step, .cautious_start = options.cautious_start}),
+      limit_({.max_step = options.max_step,
+              .cautious_start = options.cautious_start,
+              .max_turn_step = options.max_turn_step}),
       search_({.max_turn = options.start_search_turn}) {
   if (map.nodeCount() == 0) throw InputError("the map has no nodes to navigate over");
   if (!(options_.close_threshold > 0) || !(options_.goal_threshold > 0))
@@ -235,7 +238,7 @@ NavigatorStep Navigator::step(const Frame& frame) {
   }
   if (search_.active()) {
     if (const auto turn = search_.turn(frame.odometry.yaw(), robot_)) {
-      s.command = *turn;
+      s.command = limit_.limit(*turn, robot_.frame_rate, false);
       s.decide("search", fmt("turned %.0f deg, no place of the map shares the view yet",
                              search_.turned() * 180 / std::numbers::pi));
       return s;
@@ -417,10 +420,13 @@ NavigatorStep Navigator::step(const Frame& frame) {
   const VelocityCommand wanted =
       turnInPlaceIfStalled(controller_.compute(s.waypoints, robot_), s.waypoints, robot_);
   s.command = limit_.limit(wanted, robot_.frame_rate, cautious);
-  if (s.command.v != wanted.v || s.command.vy != wanted.vy)
+  if (s.command.w != wanted.w || s.command.v != wanted.v || s.command.vy != wanted.vy)
     s.decide("limit",
-             fmt("%.2f m/s capped to %.2f", std::hypot(wanted.v, wanted.vy),
-                 std::hypot(s.command.v, s.command.vy)) +
+             fmt("%.2f m/s, ", std::hypot(wanted.v, wanted.vy)) +
+                 fmt("%.2f rad/s scaled by %.2f", wanted.w,
+                     wanted.w != 0 ? s.command.w / wanted.w
+                                   : std::hypot(s.command.v, s.command.vy) /
+                                         std::hypot(wanted.v, wanted.vy)) +
                  (cautious ? " (cautious: not yet fixed against the map, or approaching)" : ""));
   return s;
 }

@@ -97,6 +97,9 @@ struct NavigatorOptions {
   // a robot that moves farther than this between frames outruns its own localisation (a Jackal
   // at 2 m/s and 4 Hz moves 0.5 m a frame, past door frames before it has seen them).
   double max_step = StepLimitOptions{}.max_step;
+  // At most this many radians per control period (0: no cap), for the same reason: turning
+  // farther between frames leaves little of one view in the next.
+  double max_turn_step = StepLimitOptions{}.max_turn_step;
   // A run starts where the robot was put, which the map has not confirmed: until the first
   // sideways fix against a map image, for at most this many metres, half max_step a period
   // (0: off). A start off the taught line is measured, and corrected, before it is driven far.

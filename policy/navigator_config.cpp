@@ -75,6 +75,7 @@ NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
                   "weak_localisation_above",
                   "parallax_fix",
                   "max_step",
+                  "max_turn_step",
                   "cautious_start",
                   "start_search_turn",
                   "bridge_lost",
@@ -101,6 +102,7 @@ NavigatorOptions navigatorOptionsFromNode(const ConfigNode& root) {
       root.numberOr("weak_localisation_above", o.weak_localisation_above, kSteps);
   o.parallax_fix = root.booleanOr("parallax_fix", o.parallax_fix);
   o.max_step = root.numberOr("max_step", o.max_step, NumberRange::closed(0, 100));
+  o.max_turn_step = root.numberOr("max_turn_step", o.max_turn_step, NumberRange::closed(0, 10));
   o.cautious_start = root.numberOr("cautious_start", o.cautious_start, NumberRange::closed(0, 100));
   o.start_search_turn =
       root.numberOr("start_search_turn", o.start_search_turn, NumberRange::closed(0, 100));

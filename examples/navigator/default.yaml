@@ -14,6 +14,7 @@ taught_path_weight: 1.0       # share of the waypoints from the taught path (0: 
 weak_localisation_above: 10.0 # steps: a weaker estimate is not trusted to re-anchor
 parallax_fix: true            # fix the pose sideways from two node images
 max_step: 0.25                # m per control period at most (0: no cap)
+max_turn_step: 0.35           # rad per control period at most (0: no cap)
 cautious_start: 0.5           # m driven at half the cap until the first sideways fix
 start_search_turn: 6.283185   # rad turned in place at most, looking for a view the map knows,
                               # when the first frame shows no single place of it (0: off)

@@ -197,7 +197,18 @@ TEST(StepLimit, CapsTheSpeedKeepingTheCurvatureAndHalvesItWhileCautious) {
   EXPECT_FALSE(limit.cautious(false, false, 0.6));  // driven past the cautious start
   EXPECT_FALSE(limit.cautious(false, true, 0.2));   // fixed against the map
   EXPECT_TRUE(limit.cautious(true, true, 5.0));     // approaching
-  EXPECT_DOUBLE_EQ(StepLimit({.max_step = 0.0}).limit(fast, 4.0, true).v, 2.0);  // no cap
+  EXPECT_DOUBLE_EQ(StepLimit({.max_step = 0.0, .max_turn_step = 0.0}).limit(fast, 4.0, true).v,
+                   2.0);  // no cap
+}
+
+TEST(StepLimit, CapsTheTurnPerPeriodKeepingTheCurvature) {
+  const StepLimit limit({.max_step = 0.25, .cautious_start = 0.5, .max_turn_step = 0.35});
+  const VelocityCommand spin{0.0, 0.0, 4.0};  // 1 rad a frame at 4 Hz
+  EXPECT_DOUBLE_EQ(limit.limit(spin, 4.0, false).w, 1.4);
+  const VelocityCommand arc{0.8, 0.0, 2.8};  // within the speed cap, twice the turn cap
+  const VelocityCommand out = limit.limit(arc, 4.0, false);
+  EXPECT_DOUBLE_EQ(out.w, 1.4);
+  EXPECT_DOUBLE_EQ(out.v, 0.4);  // the same curvature, slower
 }
 
 TEST(SubgoalSelector, OneAheadAndOneMoreWhenTheModelSaysItIsNear) {
