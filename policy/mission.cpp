@@ -11,8 +11,20 @@
 #include "core/errors.h"
 
 namespace gnm {
-namespace fs = std::filesystem;
 namespace {
+
+// Whether a path from the mission file names a file (a directory): false for a path the system
+// cannot even look up (a component too long, say), which the caller reports as missing.
+bool fileExists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+bool directoryExists(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_directory(p, ec);
+}
+
+namespace fs = std::filesystem;
 
 // Errors inside the steps list, where ConfigNode has no accessor for lists of mappings: the same
 // "file:line: key: expected ..." form, placed with the YAML marks.
@@ -129,7 +141,7 @@ struct StepReader {
         s.goal.kind = GoalSpec::Kind::kImage;
         const fs::path p =
             fs::path(v.Scalar()).is_absolute() ? fs::path(v.Scalar()) : base / v.Scalar();
-        if (!fs::exists(p))
+        if (!fileExists(p))
           fail(v, gk + ".image", "expected an image file, " + p.string() + " does not exist");
         s.goal.value = p.lexically_normal().string();
       } else {
@@ -189,7 +201,7 @@ const char* toString(MissionStep::OnFailure f) {
 std::size_t Mission::goCount() const { return countGo(steps); }
 
 Mission Mission::load(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path + ": no such mission file");
+  if (!fileExists(path)) throw InputError(path + ": no such mission file");
   const ConfigNode root = ConfigNode::loadFile(path);
   root.allowOnly({"format", "robot", "map", "model", "sim", "log", "defaults", "steps"});
   Mission m;
@@ -211,23 +223,23 @@ Mission Mission::load(const std::string& path) {
       (robot.find('/') != std::string::npos || robot.ends_with(".yaml") || robot.ends_with(".yml"))
           ? rel(robot)
           : robot;
-  if (m.robot != robot && !fs::exists(m.robot))
+  if (m.robot != robot && !fileExists(m.robot))
     root.fail("robot", "expected a robot name or file, " + m.robot + " does not exist");
   m.robot_line = line("robot");
   m.map = rel(root.string("map"));
   m.map_line = line("map");
-  if (!fs::is_directory(m.map))
+  if (!directoryExists(m.map))
     root.fail("map", "expected a map directory, " + m.map + " is not one");
   m.model = rel(root.string("model"));
   m.model_line = line("model");
-  if (!fs::exists(m.model))
+  if (!fileExists(m.model))
     root.fail("model", "expected a model bundle (NAME.yaml), " + m.model + " does not exist");
   if (root.has("log")) m.log = rel(root.string("log"));
   if (auto sim = root.optionalChild("sim")) {
     sim->allowOnly({"world", "start", "seed"});
     m.world = rel(sim->string("world"));
     m.world_line = line("sim");
-    if (!fs::exists(m.world))
+    if (!fileExists(m.world))
       sim->fail("world", "expected a world file (.ot or .bt), " + m.world + " does not exist");
     if (sim->has("start")) {
       const auto v = sim->numbers("start", 3);

@@ -244,6 +244,13 @@ TEST(MissionCli, BadMissionFilesNameFileAndLine) {
   const RunResult r = runGnm({"mission", "check", (dir / "m.yaml").string()});
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_TRUE(has(r.out, "m.yaml:2: map: expected a map directory")) << r.out;
+  // A path the system cannot even look up (a component over NAME_MAX) is missing, not a crash.
+  writeFile(dir / "m.yaml", "robot: " + std::string(300, 'r') +
+                                ".yaml\nmap: nowhere\nmodel: x.yaml\nsteps: [{wait: 1}]\n");
+  const RunResult long_name = runGnm({"mission", "check", (dir / "m.yaml").string()});
+  EXPECT_EQ(long_name.exit_code, 2) << long_name.out;
+  EXPECT_TRUE(has(long_name.out, "m.yaml:1: robot: expected a robot name or file"))
+      << long_name.out;
 }
 
 TEST(MissionCli, RunsStepsWithSkipRetryAndAbort) {
