@@ -9,6 +9,7 @@
 
 #include "core/config_node.h"
 #include "core/errors.h"
+#include "core/text.h"
 
 namespace gnm {
 namespace {
@@ -142,7 +143,8 @@ struct StepReader {
         const fs::path p =
             fs::path(v.Scalar()).is_absolute() ? fs::path(v.Scalar()) : base / v.Scalar();
         if (!fileExists(p))
-          fail(v, gk + ".image", "expected an image file, " + p.string() + " does not exist");
+          fail(v, gk + ".image",
+               "expected an image file, " + excerpt(p.string()) + " does not exist");
         s.goal.value = p.lexically_normal().string();
       } else {
         fail(g.begin()->first, gk + "." + what, "unknown goal; expected node, name or image");
@@ -201,7 +203,7 @@ const char* toString(MissionStep::OnFailure f) {
 std::size_t Mission::goCount() const { return countGo(steps); }
 
 Mission Mission::load(const std::string& path) {
-  if (!fileExists(path)) throw InputError(path + ": no such mission file");
+  if (!fileExists(path)) throw InputError(excerpt(path) + ": no such mission file");
   const ConfigNode root = ConfigNode::loadFile(path);
   root.allowOnly({"format", "robot", "map", "model", "sim", "log", "defaults", "steps"});
   Mission m;
@@ -224,23 +226,25 @@ Mission Mission::load(const std::string& path) {
           ? rel(robot)
           : robot;
   if (m.robot != robot && !fileExists(m.robot))
-    root.fail("robot", "expected a robot name or file, " + m.robot + " does not exist");
+    root.fail("robot", "expected a robot name or file, " + excerpt(m.robot) + " does not exist");
   m.robot_line = line("robot");
   m.map = rel(root.string("map"));
   m.map_line = line("map");
   if (!directoryExists(m.map))
-    root.fail("map", "expected a map directory, " + m.map + " is not one");
+    root.fail("map", "expected a map directory, " + excerpt(m.map) + " is not one");
   m.model = rel(root.string("model"));
   m.model_line = line("model");
   if (!fileExists(m.model))
-    root.fail("model", "expected a model bundle (NAME.yaml), " + m.model + " does not exist");
+    root.fail("model",
+              "expected a model bundle (NAME.yaml), " + excerpt(m.model) + " does not exist");
   if (root.has("log")) m.log = rel(root.string("log"));
   if (auto sim = root.optionalChild("sim")) {
     sim->allowOnly({"world", "start", "seed"});
     m.world = rel(sim->string("world"));
     m.world_line = line("sim");
     if (!fileExists(m.world))
-      sim->fail("world", "expected a world file (.ot or .bt), " + m.world + " does not exist");
+      sim->fail("world",
+                "expected a world file (.ot or .bt), " + excerpt(m.world) + " does not exist");
     if (sim->has("start")) {
       const auto v = sim->numbers("start", 3);
       m.start = Pose2(v[0], v[1], v[2]);
