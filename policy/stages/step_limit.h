@@ -29,7 +29,6 @@ class StepLimit {
     return approaching || (!fixed_this_run && driven_this_run < options_.cautious_start);
   }
   VelocityCommand limit(VelocityCommand command, double frame_rate, bool cautious) const;
-  const Options& options() const { return options_; }
 
  private:
   Options options_;

@@ -33,7 +33,6 @@ class SubgoalSelector {
   // keeps its answer for the caller: the last call is the chosen node's).
   Choice select(std::size_t estimate, std::size_t path_size, double estimate_distance,
                 const std::function<double(std::size_t)>& predict) const;
-  const Options& options() const { return options_; }
 
  private:
   Options options_;

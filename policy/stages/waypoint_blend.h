@@ -31,7 +31,6 @@ class WaypointBlend {
   // both have.
   static void blend(std::vector<NormalisedWaypoint>& waypoints,
                     const std::vector<NormalisedWaypoint>& taught, double weight);
-  const Options& options() const { return options_; }
 
  private:
   Options options_;

@@ -55,6 +55,17 @@ RobotConfig telloConfig(const test::FakeTello& tello, const std::string& more = 
   return test::robotFrom(telloDriver(tello, more, response_timeout), "holonomic");
 }
 
+// The fault start() raises ("" and a test failure when it starts).
+std::string startFault(TelloRobot& robot) {
+  try {
+    robot.start();
+  } catch (const RobotFault& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected RobotFault";
+  return "";
+}
+
 TEST(TelloRobot, TalksTheSdkSequenceAndLandsOnExit) {
   test::FakeTello tello;
   {
@@ -109,12 +120,7 @@ TEST(TelloRobot, ATelloThatDoesNotAnswerIsAFault) {
   test::FakeTello tello({.answer = false});
   TelloRobot robot(telloConfig(tello, "", "0.3"));
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    robot.start();
-    FAIL() << "expected RobotFault";
-  } catch (const RobotFault& e) {
-    EXPECT_THAT(e.what(), HasSubstr("did not answer 'command' within 0.3 s"));
-  }
+  EXPECT_THAT(startFault(robot), HasSubstr("did not answer 'command' within 0.3 s"));
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   // It never took off, so it is not told to land.
   EXPECT_THAT(tello.sdkCommands(), ElementsAre("command"));
@@ -141,12 +147,7 @@ TEST(TelloRobot, ALostLinkLandsIt) {
 TEST(TelloRobot, ALowBatteryDoesNotTakeOff) {
   test::FakeTello tello({.battery = 9});
   TelloRobot robot(telloConfig(tello));
-  try {
-    robot.start();
-    FAIL() << "expected RobotFault";
-  } catch (const RobotFault& e) {
-    EXPECT_THAT(e.what(), HasSubstr("battery at 9%"));
-  }
+  EXPECT_THAT(startFault(robot), HasSubstr("battery at 9%"));
   for (const auto& c : tello.sdkCommands()) EXPECT_NE(c, "takeoff");
 }
 
@@ -176,12 +177,7 @@ TEST(TelloRobot, AStatePortInUseIsAFaultBeforeAnythingFlies) {
   test::FakeTello tello;
   const UdpSocket other_listener("0.0.0.0", tello.statePort());
   TelloRobot robot(telloConfig(tello));
-  try {
-    robot.start();
-    FAIL() << "expected RobotFault";
-  } catch (const RobotFault& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cannot listen on UDP"));
-  }
+  EXPECT_THAT(startFault(robot), HasSubstr("cannot listen on UDP"));
   EXPECT_TRUE(tello.sdkCommands().empty());
 }
 
