@@ -20,8 +20,15 @@ function(gnm_test_folder FOLDER LABEL)
   endif()
   set(target gnm_${FOLDER}_tests)
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE gnm_eval gnm_policy gnm_mapping gnm_robots gnm_core
-                                          gnm_test_support GTest::gtest GTest::gmock GTest::gtest_main)
+  # A room's tests link that room alone (it brings what it may use), so a test cannot lean on a
+  # room its room may not; e2e/ links the top of the house, as the binary does.
+  if(TARGET gnm_${FOLDER})
+    set(room_library gnm_${FOLDER})
+  else()
+    set(room_library gnm_eval)
+  endif()
+  target_link_libraries(${target} PRIVATE ${room_library} gnm_test_support GTest::gtest
+                                          GTest::gmock GTest::gtest_main)
   if(LABEL STREQUAL "e2e")
     add_dependencies(${target} gnm)
   endif()
@@ -59,5 +66,16 @@ add_test(NAME python_train_distributed
 add_test(NAME python_dagger
          COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_dagger.py
                  --gnm $<TARGET_FILE:gnm> --workdir ${CMAKE_BINARY_DIR}/test-tmp/dagger)
+# The room rules: every #include keeps to the rooms' link graph (cmake/check_rooms.py), and the
+# check itself names a planted violation.
+get_property(room_graph GLOBAL PROPERTY GNM_ROOM_GRAPH)
+list(TRANSFORM room_graph PREPEND "--room=")
+add_test(NAME room_rules COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/cmake/check_rooms.py
+                                 --root ${PROJECT_SOURCE_DIR} ${room_graph}
+                                 --forbid policy=robots/sim)
+add_test(NAME room_rules_catch_a_planted_include
+         COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/cmake/check_rooms_test.py)
+set_tests_properties(room_rules room_rules_catch_a_planted_include PROPERTIES LABELS unit)
+
 set_tests_properties(python_export python_dataset python_photometric python_train_pipeline
                      python_train_distributed python_dagger PROPERTIES LABELS python TIMEOUT 900)
