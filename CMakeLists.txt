@@ -41,6 +41,7 @@ add_subdirectory(core)
 add_subdirectory(robots)
 add_subdirectory(mapping)
 add_subdirectory(policy)
+add_subdirectory(app)
 add_subdirectory(eval)
 add_subdirectory(cli)
 

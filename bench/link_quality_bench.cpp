@@ -93,7 +93,7 @@ void recordTraversal(const gnm::RobotConfig& robot, std::shared_ptr<const gnm::s
   if (recorder.status().nodes > before) truth[*recorder.status().last_node] = last_pose;
 }
 
-void BM_LinkQuality(benchmark::State& state, gnm::sim::WorldStyle style, std::uint64_t seed) {
+void BM_LinkQuality(benchmark::State& state, const char* style, std::uint64_t seed) {
   const gnm::RobotConfig robot = gnm::RobotCatalog().load("locobot");
   gnm::sim::GeneratorOptions g;
   g.style = style;
@@ -194,16 +194,15 @@ void BM_LinkQuality(benchmark::State& state, gnm::sim::WorldStyle style, std::ui
   }
 }
 
-BENCHMARK_CAPTURE(BM_LinkQuality, office, gnm::sim::WorldStyle::kOffice, 3001)
-    ->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_LinkQuality, corridors, gnm::sim::WorldStyle::kCorridors, 3002)
-    ->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_LinkQuality, warehouse, gnm::sim::WorldStyle::kWarehouse, 3003)
-    ->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_LinkQuality, campus, gnm::sim::WorldStyle::kCampus, 3004)
-    ->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(BM_LinkQuality, trail, gnm::sim::WorldStyle::kTrail, 3005)
-    ->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_LinkQuality, office, "office", 3001)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_LinkQuality, corridors, "corridors", 3002)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_LinkQuality, warehouse, "warehouse", 3003)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_LinkQuality, campus, "campus", 3004)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_LinkQuality, trail, "trail", 3005)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 

@@ -4,7 +4,9 @@
 #include <benchmark/benchmark.h>
 #include <octomap/ColorOcTree.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -30,9 +32,9 @@ struct Scene {
 };
 
 // Worlds are generated once per process: office (indoor, short rays) and campus (open, long).
-const Scene& scene(WorldStyle style) {
-  static std::unique_ptr<Scene> scenes[5];
-  auto& s = scenes[static_cast<int>(style)];
+const Scene& scene(const std::string& style) {
+  static std::map<std::string, std::unique_ptr<Scene>> scenes;
+  auto& s = scenes[style];
   if (s) return *s;
   s = std::make_unique<Scene>();
   GeneratorOptions g;
@@ -62,7 +64,7 @@ CameraConfig camera(bool fisheye, int w, int h) {
 
 // Args: style, fisheye, width, height, threads.
 void BM_Render(benchmark::State& state) {
-  const Scene& s = scene(static_cast<WorldStyle>(state.range(0)));
+  const Scene& s = scene(worldStyleNames().at(state.range(0)));
   RenderOptions o;
   o.threads = static_cast<int>(state.range(4));
   const Renderer r(*s.world, camera(state.range(1), state.range(2), state.range(3)), o);
@@ -72,14 +74,13 @@ void BM_Render(benchmark::State& state) {
     r.render(s.poses[n++ % kPoses], img);
     benchmark::DoNotOptimize(img.data);
   }
-  state.SetLabel(std::string(toString(static_cast<WorldStyle>(state.range(0)))) +
-                 (state.range(1) ? " fisheye" : " pinhole"));
+  state.SetLabel(worldStyleNames().at(state.range(0)) + (state.range(1) ? " fisheye" : " pinhole"));
 }
 
 // The baseline: OctoMap castRay for every pixel (ignoring unknown cells, same max range), then
 // a lookup of the hit voxel's colour. Args as BM_Render (one thread).
 void BM_CastRay(benchmark::State& state) {
-  const Scene& s = scene(static_cast<WorldStyle>(state.range(0)));
+  const Scene& s = scene(worldStyleNames().at(state.range(0)));
   const Renderer r(*s.world, camera(state.range(1), state.range(2), state.range(3)), {});
   const int w = static_cast<int>(state.range(2)), h = static_cast<int>(state.range(3));
   std::vector<Eigen::Vector3d> rays;
@@ -104,15 +105,14 @@ void BM_CastRay(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(img.data);
   }
-  state.SetLabel(std::string(toString(static_cast<WorldStyle>(state.range(0)))) +
-                 (state.range(1) ? " fisheye" : " pinhole"));
+  state.SetLabel(worldStyleNames().at(state.range(0)) + (state.range(1) ? " fisheye" : " pinhole"));
 }
 
 // A LoCoBot (160x120 fisheye, 4 Hz) following planned routes by pure pursuit in the office,
 // rendering every frame. One iteration is one frame; the rate counter is simulated seconds per
 // wall second. Arg: render threads.
 void BM_SimDriveLoCoBot(benchmark::State& state) {
-  const Scene& s = scene(WorldStyle::kOffice);
+  const Scene& s = scene("office");
   const RobotConfig robot =
       RobotCatalog({std::string(GNM_SOURCE_DIR) + "/examples/robots"}).load("locobot");
   const RoutePlanner planner(*s.world, robot);
@@ -149,15 +149,21 @@ void BM_SimDriveLoCoBot(benchmark::State& state) {
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
+// A style as a benchmark argument: its place in worldStyleNames().
+int styleArg(const std::string& name) {
+  const auto& names = worldStyleNames();
+  return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
 void renderArgs(benchmark::internal::Benchmark* b) {
-  for (int style : {static_cast<int>(WorldStyle::kOffice), static_cast<int>(WorldStyle::kCampus)})
+  for (int style : {styleArg("office"), styleArg("campus")})
     for (int fisheye : {0, 1})
       for (auto [w, h] : {std::pair{85, 64}, std::pair{160, 120}})
         for (int threads : {1, 2}) b->Args({style, fisheye, w, h, threads});
   b->ArgNames({"world", "fisheye", "w", "h", "threads"});
 }
 void castRayArgs(benchmark::internal::Benchmark* b) {
-  for (int style : {static_cast<int>(WorldStyle::kOffice), static_cast<int>(WorldStyle::kCampus)})
+  for (int style : {styleArg("office"), styleArg("campus")})
     for (int fisheye : {0, 1})
       for (auto [w, h] : {std::pair{85, 64}, std::pair{160, 120}}) b->Args({style, fisheye, w, h});
   b->ArgNames({"world", "fisheye", "w", "h"});

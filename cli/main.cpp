@@ -1,10 +1,15 @@
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
-#include <spdlog/spdlog.h>
 
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/logging.h"
+#include "robots/controllers/make_controller.h"
+#include "robots/driver_registry.h"
+#include "robots/sim/world_generator.h"
+#include "robots/teleop/make_teleop.h"
 
 namespace {
 constexpr int kExitBadInput = 2;
@@ -12,6 +17,13 @@ constexpr int kExitFailure = 1;
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The registries of parts are built first: a name two parts claim fails here, before any
+  // command runs.
+  gnm::driverRegistry();
+  gnm::controllerRegistry();
+  gnm::teleopRegistry();
+  gnm::sim::worldStyleRegistry();
+
   CLI::App app{
       "gnm: deploy a General Navigation Model on any robot.\n"
       "Record a topological map by teleoperation, prune and link it with the model's temporal\n"

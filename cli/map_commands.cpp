@@ -3,9 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +13,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "app/interrupt_scope.h"
+#include "app/map_building.h"
+#include "app/robot_from_flags.h"
+#include "app/teleop_drive.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -85,30 +87,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-Pose2 parsePose(const std::string& text, const std::string& flag) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      if (used != part.size()) throw std::invalid_argument("junk");
-    } catch (const std::exception&) {
-      throw InputError(flag + " '" + text + "': expected x,y,yaw (metres, metres, radians)");
-    }
-  }
-  if (v.size() != 3)
-    throw InputError(flag + " '" + text + "': expected x,y,yaw (metres, metres, radians)");
-  return Pose2(v[0], v[1], v[2]);
-}
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void onInterrupt(int) {
-  g_interrupted = true;
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
 // Draws a node image in the terminal as truecolor half blocks, sized to the terminal.
 void showInTerminal(const cv::Mat& image, std::ostream& out) {
   if (!isatty(STDOUT_FILENO)) {
@@ -139,21 +117,14 @@ int recordMap(CommandContext& ctx, const RecordArgs& o) {
   if (!ropt.dt && !ropt.max_gap) ropt.dt = 1.0;
   std::unique_ptr<GnmModel> gnm;
   if (!o.model.empty()) gnm = loadModel(o.model);
-  sim::SimOptions so;
-  const bool simulated = !o.world.empty();
   const bool human = o.teleop == "keyboard" || o.teleop.rfind("joystick", 0) == 0;
-  if (simulated) {
-    so.world = sim::World::loadShared(o.world);
-    so.seed = o.seed;
-    if (human || o.realtime) so.realtime = true;
-    if (!o.start.empty() || o.teleop.rfind("path:", 0) == 0)
-      so.start = !o.start.empty() ? parsePose(o.start, "--start")
-                                  : TeleopPath::load(o.teleop.substr(5)).start;
-  } else if (!o.start.empty()) {
-    throw InputError("--start needs --sim (a real robot starts where it stands)");
-  }
-  auto robot_ptr = makeRobot(robot, simulated ? &so : nullptr);
-  Robot& r = *robot_ptr;
+  const app::RobotFlags flags{o.world, o.start, o.seed,
+                              human || o.realtime ? std::optional<bool>(true) : std::nullopt};
+  std::optional<Pose2> path_start;
+  if (!o.world.empty() && o.start.empty() && o.teleop.rfind("path:", 0) == 0)
+    path_start = TeleopPath::load(o.teleop.substr(5)).start;
+  app::OpenedRobot opened = app::openRobot(robot, flags, path_start);
+  Robot& r = *opened.robot;
   // Where the simulator placed the robot, kept with the traversal for simulated missions.
   if (const GroundTruth* gt = groundTruthOf(r)) ropt.world_start = gt->truePose();
   std::optional<MapStore> store;
@@ -167,61 +138,43 @@ int recordMap(CommandContext& ctx, const RecordArgs& o) {
   }
   Recorder recorder(*store, robot.name, robot.frame_rate, ropt, gnm.get());
 
-  g_interrupted = false;
-  // SIGTERM too (a service manager, `kill`): a hardware driver must get to stop the robot.
-  struct RestoreSignal {
-    void (*old)(int);
-    void (*old_term)(int);
-    ~RestoreSignal() {
-      std::signal(SIGINT, old);
-      std::signal(SIGTERM, old_term);
-    }
-  } restore{std::signal(SIGINT, onInterrupt), std::signal(SIGTERM, onInterrupt)};
+  const app::InterruptScope interrupt;
   r.start();
   auto teleop = makeTeleop(o.teleop, r);
   const bool tty = isatty(STDERR_FILENO);
   const auto wall0 = std::chrono::steady_clock::now();
-  std::string why = "the teleop ended";
-  constexpr double kNoFrameLimit = 5.0;  // seconds of robot time without a frame: give up
-  double last_frame_time = r.clock().now();
   std::size_t last_reported = 0;
-  try {
-    while (true) {
-      if (g_interrupted) {
-        why = "interrupted (Ctrl-C)";
-        break;
-      }
-      const auto frame = r.nextFrame(1.0);
-      if (!frame) {
-        if (r.clock().now() - last_frame_time > kNoFrameLimit)
-          throw std::runtime_error("no camera frame from " + robot.name + " for " +
-                                   std::to_string(kNoFrameLimit) + " s");
-        continue;
-      }
-      last_frame_time = frame->stamp;
-      for (const auto& e : r.pollEvents())
-        if (e.kind != RobotEvent::Kind::kInfo) spdlog::warn("t {:.2f} s: {}", e.stamp, e.message);
-      if (o.duration > 0 && recorder.status().elapsed >= o.duration) {
-        why = "the duration was reached";
-        break;
-      }
-      const auto command = teleop->next(*frame);
-      if (!command) break;
-      r.command(*command);
-      recorder.addFrame(*frame);
-      const RecordStatus& st = recorder.status();
-      if (tty) {
-        std::fprintf(
-            stderr,
-            "\r\x1b[Krecording %s: traversal %d, %zu nodes, %zu frames, %.1f s, gap %.2f %s",
-            o.out.c_str(), st.traversal, st.nodes, st.frames, st.elapsed, st.gap,
-            gnm && ropt.max_gap ? "steps" : "s");
-      } else if (st.nodes != last_reported && st.nodes % 25 == 0) {
-        std::fprintf(stderr, "recording %s: traversal %d, %zu nodes, %.1f s\n", o.out.c_str(),
-                     st.traversal, st.nodes, st.elapsed);
-      }
-      last_reported = st.nodes;
+  app::TeleopDriveHooks hooks;
+  hooks.before_frame = [&]() -> std::optional<std::string> {
+    if (interrupt.requested()) return "interrupted (Ctrl-C)";
+    return std::nullopt;
+  };
+  hooks.on_events = [](const std::vector<RobotEvent>& events) {
+    for (const auto& e : events)
+      if (e.kind != RobotEvent::Kind::kInfo) spdlog::warn("t {:.2f} s: {}", e.stamp, e.message);
+  };
+  hooks.on_frame = [&](const Frame&) -> std::optional<std::string> {
+    if (o.duration > 0 && recorder.status().elapsed >= o.duration)
+      return "the duration was reached";
+    return std::nullopt;
+  };
+  hooks.after_command = [&](const Frame& frame) {
+    recorder.addFrame(frame);
+    const RecordStatus& st = recorder.status();
+    if (tty) {
+      std::fprintf(stderr,
+                   "\r\x1b[Krecording %s: traversal %d, %zu nodes, %zu frames, %.1f s, gap %.2f %s",
+                   o.out.c_str(), st.traversal, st.nodes, st.frames, st.elapsed, st.gap,
+                   gnm && ropt.max_gap ? "steps" : "s");
+    } else if (st.nodes != last_reported && st.nodes % 25 == 0) {
+      std::fprintf(stderr, "recording %s: traversal %d, %zu nodes, %.1f s\n", o.out.c_str(),
+                   st.traversal, st.nodes, st.elapsed);
     }
+    last_reported = st.nodes;
+  };
+  std::string why;
+  try {
+    why = app::driveByTeleop(r, *teleop, hooks);
   } catch (...) {
     // The robot first; then save the last frame if we can, but the error the user sees is the
     // first one (a full disk, a dead robot), never one thrown while finishing.
@@ -649,28 +602,22 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         MapStore store =
             MapStore::open(*dir, *dry ? MapStore::Access::kRead : MapStore::Access::kWrite);
         if (!*dry) store.requireWritable();
-        TopoMap map = store.load();
-        const std::size_t before = map.nodeCount();
         auto model = loadModel(*model_path);
-        NodeImages images(store.dir());
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("prune");
-        const PruneReport r =
-            Pruner(*model, images, *opt).prune(map, [&](std::size_t done, std::size_t total) {
-              bar(done, total);
-            });
+        const app::PruneOutcome pruned =
+            app::pruneMap(store, *model, *opt, *dry,
+                          [&](std::size_t done, std::size_t total) { bar(done, total); });
         bar.done();
-        const bool save = !*dry && !r.removed.empty();
-        if (save) {
-          store.save(map);
-          store.setModel(model->name());
-        }
+        const PruneReport& r = pruned.report;
+        const std::size_t before = pruned.nodes_before;
+        const bool save = pruned.saved;
         if (*json) {
           JsonWriter j;
           j.beginObject().field("map", *dir).field("model", model->name());
           j.field("threshold", opt->threshold);
           j.field("nodes_before", static_cast<long long>(before));
-          j.field("nodes_after", static_cast<long long>(map.nodeCount()));
+          j.field("nodes_after", static_cast<long long>(pruned.nodes_after));
           j.key("removed").beginArray();
           for (NodeId id : r.removed) j.value(static_cast<long long>(id));
           j.endArray().key("kept_named").beginArray();
@@ -735,34 +682,24 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         MapStore store =
             MapStore::open(*dir, *dry ? MapStore::Access::kRead : MapStore::Access::kWrite);
         if (!*dry) store.requireWritable();
-        TopoMap map = store.load();
         auto model = loadModel(*model_path);
-        NodeImages images(store.dir());
-        NodeEmbeddings embeddings(*model, map, images);
-        embeddings.preload(store.loadEmbeddings(model->name()));
         const auto t0 = std::chrono::steady_clock::now();
         Progress bar("link");
-        const auto cameras = traversalCameras(store);
-        ParallaxLinkPose poser(images, cameras);
-        ViewPlaceCheck place(*model_only ? std::map<int, CameraConfig>{} : cameras, {}, &poser);
-        const LinkReport r = Linker(*model, images, *opt, &place)
-                                 .link(map, embeddings,
-                                       [&](const std::string& stage, std::size_t done,
-                                           std::size_t total) { bar(done, total, stage); });
+        app::LinkRequest request;
+        request.options = *opt;
+        request.model_only = *model_only;
+        request.dry_run = *dry;
+        const app::LinkOutcome linked =
+            app::linkMap(store, *model, request,
+                         [&](const std::string& stage, std::size_t done, std::size_t total) {
+                           bar(done, total, stage);
+                         });
         bar.done();
-        // Where each link between traversals puts the other node (the taught path continues
-        // across it through that pose); links made before, without one, get one too.
-        const LinkPoseReport posed = poseLinks(map, poser);
+        const LinkReport& r = linked.report;
+        const LinkPoseReport& posed = linked.posed;
         const double took = seconds(t0);
-        std::size_t across = 0;
-        for (const auto& e : r.added)
-          across += map.node(e.from).traversal != map.node(e.to).traversal ? 1 : 0;
-        const bool save = !*dry && (!r.added.empty() || posed.posed > 0);
-        if (!*dry && r.embeddings_computed) store.saveEmbeddings(model->name(), embeddings.all());
-        if (save) {
-          store.save(map);
-          store.setModel(model->name());
-        }
+        const std::size_t across = linked.across_traversals;
+        const bool save = linked.saved;
         if (*json) {
           JsonWriter j;
           j.beginObject().field("map", *dir).field("model", model->name());

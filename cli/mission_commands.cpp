@@ -1,13 +1,12 @@
 // gnm mission check|run: validate and run mission files (policy/mission.h).
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
 
+#include "app/interrupt_scope.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -27,12 +26,6 @@
 namespace gnm::cli {
 namespace {
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_mission_stop{false};
-extern "C" void onMissionInterrupt(int) {
-  g_mission_stop = true;
-  std::signal(SIGINT, SIG_DFL);
-}
 
 // The mission's objects, loaded and checked completely before anything moves. Problems with the
 // files the mission names are reported at the mission's line for that key.
@@ -151,8 +144,9 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
   fs::create_directories(log_dir);
   fs::copy_file(m.file, fs::path(log_dir) / "mission.yaml");
 
+  const app::InterruptScope interrupt;
   NavigationRunOptions ro;
-  ro.interrupt = &g_mission_stop;
+  ro.interrupt = &interrupt.flag();
   if (const GroundTruth* gt = groundTruthOf(robot))  // scoring and drawing only
     ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
   const bool tty = isatty(2);
@@ -209,11 +203,6 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
   };
   MissionRunner runner(m, *l.setup, robot, ro, make_log, on_step);
 
-  g_mission_stop = false;
-  struct RestoreSignal {
-    void (*old)(int);
-    ~RestoreSignal() { std::signal(SIGINT, old); }
-  } restore{std::signal(SIGINT, onMissionInterrupt)};
   robot.start();
   const MissionResult result = runner.run();  // stops the robot on every exit
   if (json) {

@@ -2,9 +2,7 @@
 // image, with a live status line, --json events and a run log.
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -13,6 +11,8 @@
 #include <optional>
 #include <sstream>
 
+#include "app/interrupt_scope.h"
+#include "app/robot_from_flags.h"
 #include "cli/command_context.h"
 #include "cli/demo_mission.h"
 #include "cli/self_process.h"
@@ -34,31 +34,6 @@
 namespace gnm::cli {
 namespace {
 namespace fs = std::filesystem;
-
-std::atomic<bool> g_stop{false};
-extern "C" void onNavigateInterrupt(int) {
-  g_stop = true;
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
-Pose2 parseStart(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string part;
-  bool ok = true;
-  while (ok && std::getline(ss, part, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(part, &used));
-      ok = used == part.size();
-    } catch (const std::exception&) {
-      ok = false;
-    }
-  }
-  if (!ok || v.size() != 3)
-    throw InputError("--start '" + text + "': expected x,y,yaw (metres, metres, radians)");
-  return Pose2(v[0], v[1], v[2]);
-}
 
 // A new folder name for a run log: gnm-runs/navigate-20240501-120000[-N].
 std::string defaultLogDir(const std::string& what) {
@@ -156,16 +131,8 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   NavigatorSetup setup(o.map, o.model, robot, nopt);
   setup.checkGoal(goal);
 
-  sim::SimOptions so;
-  const bool simulated = !o.world.empty();
-  if (simulated) {
-    so.world = sim::World::loadShared(o.world);
-    so.seed = o.seed;
-    so.realtime = o.realtime;
-    if (!o.start.empty()) so.start = parseStart(o.start);
-  }
-  auto robot_ptr = makeRobot(robot, simulated ? &so : nullptr);
-  Robot& r = *robot_ptr;
+  app::OpenedRobot opened = app::openRobot(robot, {o.world, o.start, o.seed, o.realtime});
+  Robot& r = *opened.robot;
   const ResolvedGoal rg = setup.setGoal(goal);
 
   RunLogMeta meta;
@@ -178,9 +145,9 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   meta.goal_node = rg.node;
   meta.frame_rate = robot.frame_rate;
   meta.frames = o.log_frames;
-  if (simulated) {
+  if (opened.simulated()) {
     meta.world = fs::absolute(o.world).string();
-    meta.sim_start = so.start;
+    meta.sim_start = opened.sim->start;
   }
   const std::string log_dir = o.log.empty() ? defaultLogDir("navigate") : o.log;
   RunLog log(log_dir, meta);
@@ -190,7 +157,6 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   ro.safety.lost_steps = o.lost_steps;
   ro.safety.stop_on_collision = !o.allow_collisions;
   ro.log_frames = o.log_frames;
-  ro.interrupt = &g_stop;
   if (const GroundTruth* gt = groundTruthOf(r)) {  // scoring and drawing only
     ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
   }
@@ -201,11 +167,8 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
     std::fprintf(stderr, "navigating %s to %s over %s (%zu nodes); log %s\n", robot.name.c_str(),
                  rg.describe.c_str(), o.map.c_str(), setup.map().nodeCount(), log_dir.c_str());
 
-  g_stop = false;
-  struct RestoreSignal {
-    void (*old)(int);
-    ~RestoreSignal() { std::signal(SIGINT, old); }
-  } restore{std::signal(SIGINT, onNavigateInterrupt)};
+  const app::InterruptScope interrupt;
+  ro.interrupt = &interrupt.flag();
   NavigationResult result;
   try {
     r.start();
@@ -267,7 +230,7 @@ int demo(CommandContext& ctx, const DemoArgs& a) {
 
   say("world: an office, seed " + std::to_string(a.seed));
   sim::GeneratorOptions g;
-  g.style = sim::WorldStyle::kOffice;
+  g.style = "office";
   g.seed = a.seed;
   g.width = 12;
   g.depth = 10;

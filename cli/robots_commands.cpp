@@ -1,10 +1,9 @@
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <iomanip>
 #include <numbers>
 
+#include "app/interrupt_scope.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -79,9 +78,6 @@ void printRobot(std::ostream& out, const RobotConfig& r) {
 
 // ---- gnm robots check: connect with the config's driver, read frames, stop.
 
-std::atomic<bool> g_check_interrupted{false};
-extern "C" void onCheckSignal(int) { g_check_interrupted = true; }
-
 // Fewer frames per second than this share of frame_rate is a camera too slow for the config.
 constexpr double kMinRateShare = 0.8;
 
@@ -104,7 +100,8 @@ const char* kindName(RobotEvent::Kind k) {
                                              : "info";
 }
 
-CheckReport checkRobot(const RobotConfig& config, int frames_wanted) {
+CheckReport checkRobot(const RobotConfig& config, int frames_wanted,
+                       const app::InterruptScope& interrupt) {
   CheckReport rep;
   rep.frames_wanted = frames_wanted;
   auto robot = makeRobot(config, nullptr);  // bad config: InputError, exit 2
@@ -126,7 +123,7 @@ CheckReport checkRobot(const RobotConfig& config, int frames_wanted) {
   const double frame_timeout = std::max(2.0, 5.0 / config.frame_rate);
   double first_stamp = 0, last_stamp = 0;
   try {
-    while (rep.frames < frames_wanted && !g_check_interrupted) {
+    while (rep.frames < frames_wanted && !interrupt.requested()) {
       robot->command(VelocityCommand::zero());  // keeps the watchdog fed, moves nothing
       const auto f = robot->nextFrame(frame_timeout);
       for (auto& e : robot->pollEvents()) rep.events.push_back(e);
@@ -147,7 +144,7 @@ CheckReport checkRobot(const RobotConfig& config, int frames_wanted) {
   } catch (const RobotFault& e) {
     fail("robot", e.what());
   }
-  if (g_check_interrupted) fail("check", "interrupted (Ctrl-C)");
+  if (interrupt.requested()) fail("check", "interrupted (Ctrl-C)");
   if (rep.frames > 1 && last_stamp > first_stamp)
     rep.rate = (rep.frames - 1) / (last_stamp - first_stamp);
   if (rep.failed_part.empty() && rep.frames > 1 && rep.rate < kMinRateShare * config.frame_rate) {
@@ -284,16 +281,8 @@ void registerRobotsCommands(CLI::App& app, CommandContext& ctx) {
   check->callback([&ctx, check_target, check_frames, json_check] {
     ctx.run = [&ctx, check_target, check_frames, json_check] {
       const RobotConfig r = RobotCatalog().load(*check_target);
-      g_check_interrupted = false;
-      struct RestoreSignals {
-        void (*old_int)(int);
-        void (*old_term)(int);
-        ~RestoreSignals() {
-          std::signal(SIGINT, old_int);
-          std::signal(SIGTERM, old_term);
-        }
-      } restore{std::signal(SIGINT, onCheckSignal), std::signal(SIGTERM, onCheckSignal)};
-      const CheckReport rep = checkRobot(r, *check_frames);
+      const app::InterruptScope interrupt;
+      const CheckReport rep = checkRobot(r, *check_frames, interrupt);
       if (*json_check) {
         JsonWriter j;
         writeCheckJson(j, r, rep);

@@ -2,10 +2,8 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +12,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "app/interrupt_scope.h"
+#include "app/robot_from_flags.h"
+#include "app/teleop_drive.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -39,34 +40,6 @@ using sim::World;
 
 // A radius for "a free start pose" when no robot is named: a typical indoor base.
 constexpr double kDefaultInfoRadius = 0.3;
-
-std::vector<double> parseNumbers(const std::string& text, std::size_t count,
-                                 const std::string& flag, const std::string& what) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(cell, &used));
-      if (used != cell.size() || !std::isfinite(v.back())) throw std::invalid_argument(cell);
-    } catch (const std::exception&) {
-      throw InputError(flag + " '" + text + "': expected " + what);
-    }
-  }
-  if (v.size() != count) throw InputError(flag + " '" + text + "': expected " + what);
-  return v;
-}
-
-Eigen::Vector2d parseXY(const std::string& text, const std::string& flag) {
-  const auto v = parseNumbers(text, 2, flag, "x,y in metres (e.g. 2.5,4)");
-  return {v[0], v[1]};
-}
-
-Pose2 parsePose(const std::string& text, const std::string& flag) {
-  const auto v = parseNumbers(text, 3, flag, "x,y,yaw (metres, metres, radians; e.g. 2.5,4,1.57)");
-  return Pose2(v[0], v[1], v[2]);
-}
 
 std::string fmt(double v, int precision = 3) {
   std::ostringstream os;
@@ -199,8 +172,8 @@ void addGenerate(CLI::App* world_cmd, CommandContext& ctx) {
         const auto x = o->size.find('x');
         std::vector<double> v;
         if (x != std::string::npos)
-          v = parseNumbers(o->size.substr(0, x) + "," + o->size.substr(x + 1), 2, "--size",
-                           "WIDTHxDEPTH in metres (e.g. 20x15)");
+          v = app::parseNumbersFlag(o->size.substr(0, x) + "," + o->size.substr(x + 1), 2, "--size",
+                                    "WIDTHxDEPTH in metres (e.g. 20x15)");
         else
           throw InputError("--size '" + o->size + "': expected WIDTHxDEPTH in metres (e.g. 20x15)");
         g.width = v[0];
@@ -216,7 +189,7 @@ void addGenerate(CLI::App* world_cmd, CommandContext& ctx) {
       const auto bytes = std::filesystem::file_size(o->out);
       if (o->json) {
         JsonWriter j;
-        j.beginObject().field("file", o->out).field("style", sim::toString(g.style));
+        j.beginObject().field("file", o->out).field("style", g.style);
         j.field("seed", static_cast<long long>(o->seed))
             .field("bytes", static_cast<long long>(bytes));
         worldJson(j, w, start, kDefaultInfoRadius);
@@ -225,10 +198,10 @@ void addGenerate(CLI::App* world_cmd, CommandContext& ctx) {
         return 0;
       }
       const sim::WorldBounds b = w.bounds();
-      ctx.out << "wrote " << o->out << ": " << sim::toString(g.style) << " world, seed " << o->seed
-              << ", " << fmt(b.width()) << " x " << fmt(b.depth()) << " x " << fmt(b.max_z)
-              << " m at " << fmt(w.resolution() * 100) << " cm, " << w.fileVoxelCount()
-              << " voxels, " << sizeText(bytes) << "\n";
+      ctx.out << "wrote " << o->out << ": " << g.style << " world, seed " << o->seed << ", "
+              << fmt(b.width()) << " x " << fmt(b.depth()) << " x " << fmt(b.max_z) << " m at "
+              << fmt(w.resolution() * 100) << " cm, " << w.fileVoxelCount() << " voxels, "
+              << sizeText(bytes) << "\n";
       if (start) ctx.out << "free start pose " << poseText(*start) << "\n";
       return 0;
     };
@@ -306,7 +279,7 @@ void addRender(CLI::App* world_cmd, CommandContext& ctx) {
   c->callback([&ctx, o] {
     ctx.run = [&ctx, o] {
       const RobotConfig robot = RobotCatalog().load(o->robot);
-      const Pose2 pose = parsePose(o->pose, "--pose");
+      const Pose2 pose = app::parsePoseFlag(o->pose, "--pose");
       const sim::Degradations d = o->deg.get();
       const std::string where = robot.file.empty() ? robot.name : robot.file;
       sim::Renderer::checkSupported(d.apply(robot.camera), where);
@@ -356,7 +329,7 @@ void addView(CLI::App* world_cmd, CommandContext& ctx) {
       if (!o->pose.empty()) {
         const double r =
             o->robot.empty() ? kDefaultInfoRadius : RobotCatalog().load(o->robot).geometry.radius;
-        view.drawPose(parsePose(o->pose, "--pose"), r, cv::Scalar(230, 120, 30));
+        view.drawPose(app::parsePoseFlag(o->pose, "--pose"), r, cv::Scalar(230, 120, 30));
       }
       writeImage(o->out, view.image());
       ctx.out << "wrote " << o->out << ": " << view.image().cols << "x" << view.image().rows
@@ -404,8 +377,8 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
       const RobotConfig robot = RobotCatalog().load(o->robot);
       sim::RouteRequest req;
       if (!o->from.empty()) {
-        req.from = parseXY(o->from, "--from");
-        req.to = parseXY(o->to, "--to");
+        req.from = app::parsePointFlag(o->from, "--from");
+        req.to = app::parsePointFlag(o->to, "--to");
       }
       req.length = o->length;
       req.seed = o->seed;
@@ -445,9 +418,6 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
   });
 }
 
-std::atomic<bool> g_stop{false};
-void onSigint(int) { g_stop = true; }
-
 void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
   struct Opts {
     std::string world, robot, start, teleop = "keyboard", log;
@@ -484,7 +454,7 @@ void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
       const bool human = o->teleop == "keyboard" || o->teleop.rfind("joystick", 0) == 0;
       if (human || o->realtime) so.realtime = true;
       if (!o->start.empty()) {
-        so.start = parsePose(o->start, "--start");
+        so.start = app::parsePoseFlag(o->start, "--start");
       } else if (o->teleop.rfind("path:", 0) == 0) {
         const TeleopPath p = TeleopPath::load(o->teleop.substr(5));
         so.start = p.start;
@@ -499,51 +469,52 @@ void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
         if (!log) throw InputError("cannot write log '" + o->log + "'");
         log << "t,x,y,yaw,odom_x,odom_y,odom_yaw,v,w\n";
       }
-      g_stop = false;
-      auto old = std::signal(SIGINT, onSigint);
+      const app::InterruptScope interrupt;
       r.start();
       const Pose2 start_pose = truth.truePose();
       auto teleop = makeTeleop(o->teleop, r);
       const auto wall0 = std::chrono::steady_clock::now();
       const bool progress = !human && isatty(2);
       std::size_t frames = 0;
-      std::string why = "the teleop ended";
-      while (true) {
-        if (g_stop) {
-          why = "interrupted";
-          break;
-        }
-        const auto frame = r.nextFrame(1.0);
-        if (!frame) continue;
-        ++frames;
-        // (The keyboard's preview shows collisions itself; a log line would scribble over it.)
-        for (const auto& e : r.pollEvents())
+      app::TeleopDriveHooks hooks;
+      hooks.no_frame_limit = 0;  // the simulator always renders
+      hooks.before_frame = [&]() -> std::optional<std::string> {
+        if (interrupt.requested()) return "interrupted";
+        return std::nullopt;
+      };
+      // (The keyboard's preview shows collisions itself; a log line would scribble over it.)
+      hooks.on_events = [&](const std::vector<RobotEvent>& events) {
+        for (const auto& e : events)
           if (e.kind == RobotEvent::Kind::kCollision && o->teleop != "keyboard")
             spdlog::warn("t {:.2f} s: {}", e.stamp, e.message);
+      };
+      hooks.on_frame = [&](const Frame& frame) -> std::optional<std::string> {
+        ++frames;
         if (log.is_open()) {
           const Pose2 p = truth.truePose();
           const VelocityCommand v = truth.trueVelocity();
-          log << frame->stamp << "," << p.x() << "," << p.y() << "," << p.yaw() << ","
-              << frame->odometry.x() << "," << frame->odometry.y() << "," << frame->odometry.yaw()
+          log << frame.stamp << "," << p.x() << "," << p.y() << "," << p.yaw() << ","
+              << frame.odometry.x() << "," << frame.odometry.y() << "," << frame.odometry.yaw()
               << "," << v.v << "," << v.w << "\n";
         }
-        if (o->duration > 0 && frame->stamp >= o->duration) {
-          why = "the duration was reached";
-          break;
-        }
-        const auto cmd = teleop->next(*frame);
-        if (!cmd) {
-          if (auto* p = dynamic_cast<PathTeleop*>(teleop.get()))
-            why = std::string("the path teleop ") + p->outcomeName();
-          break;
-        }
-        r.command(*cmd);
+        if (o->duration > 0 && frame.stamp >= o->duration) return "the duration was reached";
+        return std::nullopt;
+      };
+      hooks.after_command = [&](const Frame& frame) {
         if (progress && frames % 8 == 0)
-          std::fprintf(stderr, "\r  t %.1f s  %.1f m  ", frame->stamp, truth.distanceTravelled());
+          std::fprintf(stderr, "\r  t %.1f s  %.1f m  ", frame.stamp, truth.distanceTravelled());
+      };
+      std::string why;
+      try {
+        why = app::driveByTeleop(r, *teleop, hooks);
+      } catch (...) {
+        r.stop();
+        throw;
       }
+      if (auto* p = dynamic_cast<PathTeleop*>(teleop.get()); p && why == "the teleop ended")
+        why = std::string("the path teleop ") + p->outcomeName();
       r.stop();
       teleop.reset();  // restores the terminal before printing
-      std::signal(SIGINT, old);
       if (progress) std::fprintf(stderr, "\r\x1b[K");
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -24,9 +24,9 @@ std::string quoted(const YAML::Node& n) {
   return "nothing";
 }
 
-std::string joinOptions(std::initializer_list<const char*> options) {
+std::string joinOptions(const std::vector<std::string>& options) {
   std::string out;
-  for (const char* o : options) {
+  for (const std::string& o : options) {
     if (!out.empty()) out += " | ";
     out += o;
   }
@@ -228,9 +228,14 @@ std::string ConfigNode::stringOr(const std::string& key, const std::string& fall
 
 std::string ConfigNode::choice(const std::string& key,
                                std::initializer_list<const char*> options) const {
+  return choice(key, std::vector<std::string>(options.begin(), options.end()));
+}
+
+std::string ConfigNode::choice(const std::string& key,
+                               const std::vector<std::string>& options) const {
   const std::string list = joinOptions(options);
   const std::string v = scalar(key, ("one of " + list).c_str()).Scalar();
-  for (const char* o : options)
+  for (const std::string& o : options)
     if (v == o) return v;
   fail(key, "expected one of " + list + ", got '" + excerpt(v) + "'");
 }

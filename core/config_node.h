@@ -61,6 +61,7 @@ class ConfigNode {
   std::string string(const std::string& key) const;
   std::string stringOr(const std::string& key, const std::string& fallback) const;
   std::string choice(const std::string& key, std::initializer_list<const char*> options) const;
+  std::string choice(const std::string& key, const std::vector<std::string>& options) const;
   std::string choiceOr(const std::string& key, const std::string& fallback,
                        std::initializer_list<const char*> options) const;
   std::vector<double> numbers(const std::string& key, std::size_t count,

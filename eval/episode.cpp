@@ -3,6 +3,8 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
+#include "app/map_building.h"
+#include "app/teleop_drive.h"
 #include "core/errors.h"
 #include "mapping/linker.h"
 #include "mapping/map_store.h"
@@ -10,10 +12,10 @@
 #include "mapping/node_images.h"
 #include "mapping/pruner.h"
 #include "mapping/recorder.h"
+#include "policy/link_pose.h"
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
 #include "policy/run_log.h"
-#include "policy/link_pose.h"
 #include "policy/view_place_check.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
@@ -75,27 +77,24 @@ TeachRun recordTeach(std::shared_ptr<const sim::World> world, const RobotConfig&
     Recorder recorder(store, robot.name, robot.frame_rate, ropt);
     PathTeleop teleop(path, robot, [&gt] { return gt.truePose(); });
     r.start();
-    double last_frame = r.clock().now();
     std::optional<Frame> last;
-    while (true) {
-      const auto frame = r.nextFrame(1.0);
-      if (!frame) {
-        if (r.clock().now() - last_frame > kNoFrameLimit) break;
-        continue;
-      }
-      last_frame = frame->stamp;
-      r.pollEvents();
-      const auto command = teleop.next(*frame);
-      if (!command) break;
-      r.command(*command);
+    app::TeleopDriveHooks hooks;
+    hooks.no_frame_limit = kNoFrameLimit;
+    hooks.after_command = [&](const Frame& frame) {
       // The frame was taken at the pose before this command moved the base.
       const Pose2 taken_at = gt.truePose();
-      if (recorder.addFrame(*frame))
-        t.node_log.push_back({*recorder.status().last_node, taken_at, frame->image.clone()});
+      if (recorder.addFrame(frame))
+        t.node_log.push_back({*recorder.status().last_node, taken_at, frame.image.clone()});
       if (t.route.empty()) t.start = taken_at;
       t.goal = taken_at;
       t.route.push_back(t.goal.translation());
       last = frame;
+    };
+    try {
+      app::driveByTeleop(r, teleop, hooks);
+    } catch (...) {
+      r.stop();
+      throw;
     }
     r.stop();
     const std::optional<NodeId> before_finish = recorder.status().last_node;
@@ -122,24 +121,16 @@ TeachRun recordTeach(std::shared_ptr<const sim::World> world, const RobotConfig&
 MapBuild buildGnmMap(const fs::path& chain_dir, const fs::path& out_dir, GnmModel& model) {
   fs::copy(chain_dir, out_dir, fs::copy_options::recursive);
   MapStore store = MapStore::open(out_dir, MapStore::Access::kWrite);
-  TopoMap map = store.load();
   MapBuild b;
-  b.nodes_before = map.nodeCount();
-  NodeImages images(store.dir());
-  Pruner(model, images).prune(map);
-  store.save(map);
-  map = store.load();
-  NodeEmbeddings embeddings(model, map, images);
-  const auto cameras = traversalCameras(store);
-  ParallaxLinkPose poser(images, cameras);
-  ViewPlaceCheck place(cameras, {}, &poser);
-  b.links = Linker(model, images, {}, &place).link(map, embeddings).added.size();
-  b.posed_links = poseLinks(map, poser).posed;
-  store.save(map);
-  embeddings.computeAll();
-  store.saveEmbeddings(model.name(), embeddings.all());
+  const app::PruneOutcome pruned = app::pruneMap(store, model, {}, /*dry_run=*/false);
+  b.nodes_before = pruned.nodes_before;
+  b.nodes_after = pruned.nodes_after;
+  app::LinkRequest request;
+  request.all_embeddings = true;  // the navigator relocalises over every node
+  const app::LinkOutcome linked = app::linkMap(store, model, request);
+  b.links = linked.report.added.size();
+  b.posed_links = linked.posed.posed;
   store.setModel(model.name());
-  b.nodes_after = map.nodeCount();
   return b;
 }
 

@@ -3,6 +3,9 @@
 #include <map>
 #include <sstream>
 
+#include "robots/controllers/make_controller.h"
+#include "robots/driver_registry.h"
+
 namespace gnm {
 namespace {
 
@@ -24,21 +27,6 @@ constexpr double kMaxFrameGrace = 10.0;       // s
 constexpr double kMaxLookahead = 100.0;       // m
 constexpr double kMaxGain = 1000.0;
 constexpr int kMaxWaypointIndex = 1000;
-
-// The settings each driver type understands, besides `type` and `watchdog_timeout`.
-const std::map<std::string, std::vector<std::string>>& driverKeys() {
-  static const std::map<std::string, std::vector<std::string>> keys = {
-      {"sim", {"realtime"}},
-      {"process", {"command", "args", "startup_timeout", "camera"}},
-      {"tello",
-       {"address", "command_port", "state_port", "video_port", "camera", "takeoff",
-        "response_timeout", "link_timeout", "rc_max", "min_battery"}},
-      {"ros",
-       {"cmd_vel_topic", "image_topic", "odom_topic", "master_uri", "node_name", "camera",
-        "startup_timeout"}},
-  };
-  return keys;
-}
 
 CameraConfig readCamera(const ConfigNode& n) {
   n.allowOnly(
@@ -79,9 +67,13 @@ GeometryConfig readGeometry(const ConfigNode& n, DriveType drive) {
 }
 
 ControllerConfig readController(const ConfigNode& n) {
-  n.allowOnly({"type", "waypoint_index", "lookahead", "gain"});
+  const ControllerRegistry& controllers = controllerRegistry();
   ControllerConfig c;
-  c.type = n.choice("type", {"authors", "pure_pursuit", "holonomic"});
+  c.type = n.choice("type", controllers.names());
+  std::vector<std::string> allowed = {"type", "waypoint_index"};
+  const auto& keys = controllers.find(c.type)->keys;
+  allowed.insert(allowed.end(), keys.begin(), keys.end());
+  n.allowOnly(allowed);
   c.waypoint_index =
       n.integerOr("waypoint_index", c.waypoint_index, NumberRange::closed(0, kMaxWaypointIndex));
   c.lookahead = n.numberOr("lookahead", c.lookahead, NumberRange::closed(0, kMaxLookahead));
@@ -91,11 +83,12 @@ ControllerConfig readController(const ConfigNode& n) {
 
 DriverConfig readDriver(const ConfigNode& n) {
   DriverConfig d;
-  d.type = n.choice("type", {"sim", "process", "tello", "ros"});
+  const DriverRegistry& drivers = driverRegistry();
+  d.type = n.choice("type", drivers.names());
+  const DriverEntry& driver = *drivers.find(d.type);
   std::vector<std::string> allowed = {"type", "watchdog_timeout"};
-  if (d.type != "sim") allowed.push_back("frame_grace");  // the simulator never stalls
-  const auto& extra = driverKeys().at(d.type);
-  allowed.insert(allowed.end(), extra.begin(), extra.end());
+  if (driver.can_stall) allowed.push_back("frame_grace");
+  allowed.insert(allowed.end(), driver.keys.begin(), driver.keys.end());
   n.allowOnly(allowed);
   d.watchdog_timeout = n.numberOr("watchdog_timeout", d.watchdog_timeout,
                                   NumberRange::leftOpen(0, kMaxWatchdogTimeout));

@@ -13,10 +13,9 @@ struct SimOptions;
 
 // Makes the robot a config describes. With simulator options (a world, a start, ...) the robot
 // is simulated whatever its driver says, so any robot file drives in the simulator; without,
-// the config's driver decides: `process` (a bridge program, robots/drivers/process_robot.h),
-// `tello` (robots/drivers/tello_robot.h) or `ros` (robots/drivers/ros_robot.h, when gnm was
-// built with roscpp; an InputError saying so otherwise). The result is started by the caller
-// (Robot::start()); destroying it stops the robot.
+// the config's driver (robots/driver_registry.h) makes it: `process` (a bridge program),
+// `tello`, or `ros` (when gnm was built with roscpp; an InputError saying so otherwise). The
+// result is started by the caller (Robot::start()); destroying it stops the robot.
 std::unique_ptr<Robot> makeRobot(const RobotConfig& config, const sim::SimOptions* sim);
 
 // Reads the driver section the way the driver will (every setting, its range, a camera that

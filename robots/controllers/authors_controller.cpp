@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "robots/controllers/command_limits.h"
+#include "robots/controllers/make_controller.h"
 #include "robots/controllers/waypoint_select.h"
 
 namespace gnm {
@@ -27,6 +28,15 @@ VelocityCommand AuthorsController::compute(const std::vector<NormalisedWaypoint>
     cmd.w = std::atan(dy / dx) / dt;
   }
   return clampCommand(cmd, robot, /*allow_reverse=*/false);
+}
+
+void registerAuthorsController(ControllerRegistry& registry) {
+  ControllerEntry entry;
+  entry.summary = "the authors' deployment: steer toward one waypoint, speed by its distance";
+  entry.make = [](const RobotConfig& robot) {
+    return std::make_unique<AuthorsController>(robot.controller.waypoint_index);
+  };
+  registry.add("authors", std::move(entry));
 }
 
 }  // namespace gnm

@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "core/errors.h"
 #include "robots/controllers/command_limits.h"
+#include "robots/controllers/make_controller.h"
 #include "robots/controllers/waypoint_select.h"
 
 namespace gnm {
@@ -17,6 +19,20 @@ VelocityCommand HolonomicController::compute(const std::vector<NormalisedWaypoin
   cmd.vy = gain_ * wp.y * scale / horizon;
   cmd.w = gain_ * std::atan2(wp.sin_yaw, wp.cos_yaw) / horizon;
   return clampCommand(cmd, robot, /*allow_reverse=*/true);
+}
+
+void registerHolonomicController(ControllerRegistry& registry) {
+  ControllerEntry entry;
+  entry.summary = "a proportional tracker that moves sideways (holonomic bases)";
+  entry.keys = {"gain"};
+  entry.make = [](const RobotConfig& robot) -> std::unique_ptr<WaypointController> {
+    if (robot.drive != DriveType::kHolonomic)
+      throw InputError(controllerKeyPrefix(robot) + "type: 'holonomic' needs drive: holonomic, " +
+                       "this robot is " + toString(robot.drive) + " (use authors or pure_pursuit)");
+    return std::make_unique<HolonomicController>(robot.controller.waypoint_index,
+                                                 robot.controller.gain);
+  };
+  registry.add("holonomic", std::move(entry));
 }
 
 }  // namespace gnm

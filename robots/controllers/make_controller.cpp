@@ -1,29 +1,33 @@
 #include "robots/controllers/make_controller.h"
 
 #include "core/errors.h"
-#include "robots/controllers/authors_controller.h"
-#include "robots/controllers/holonomic_controller.h"
-#include "robots/controllers/pure_pursuit_controller.h"
 
 namespace gnm {
 
+const ControllerRegistry& controllerRegistry() {
+  static const ControllerRegistry registry = [] {
+    ControllerRegistry r("controller");
+    registerAuthorsController(r);
+    registerPurePursuitController(r);
+    registerHolonomicController(r);
+    return r;
+  }();
+  return registry;
+}
+
+std::string controllerKeyPrefix(const RobotConfig& robot) {
+  return (robot.file.empty() ? robot.name : robot.file) + ": controller.";
+}
+
 std::unique_ptr<WaypointController> makeWaypointController(const RobotConfig& robot) {
   const ControllerConfig& c = robot.controller;
-  const std::string where = (robot.file.empty() ? robot.name : robot.file) + ": controller.";
+  const std::string where = controllerKeyPrefix(robot);
   if (c.waypoint_index < 0)
     throw InputError(where + "waypoint_index: expected a number >= 0, got " +
                      std::to_string(c.waypoint_index));
-  if (c.type == "authors") return std::make_unique<AuthorsController>(c.waypoint_index);
-  if (c.type == "pure_pursuit")
-    return std::make_unique<PurePursuitController>(c.waypoint_index, c.lookahead);
-  if (c.type == "holonomic") {
-    if (robot.drive != DriveType::kHolonomic)
-      throw InputError(where + "type: 'holonomic' needs drive: holonomic, this robot is " +
-                       toString(robot.drive) + " (use authors or pure_pursuit)");
-    return std::make_unique<HolonomicController>(c.waypoint_index, c.gain);
-  }
-  throw InputError(where + "type: expected authors, pure_pursuit or holonomic, got '" + c.type +
-                   "'");
+  const ControllerRegistry& controllers = controllerRegistry();
+  if (const ControllerEntry* entry = controllers.find(c.type)) return entry->make(robot);
+  throw InputError(where + "type: expected " + controllers.listed() + ", got '" + c.type + "'");
 }
 
 }  // namespace gnm

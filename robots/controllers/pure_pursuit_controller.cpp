@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "robots/controllers/command_limits.h"
+#include "robots/controllers/make_controller.h"
 #include "robots/controllers/waypoint_select.h"
 
 namespace gnm {
@@ -55,6 +56,17 @@ VelocityCommand PurePursuitController::compute(const std::vector<NormalisedWaypo
   cmd.v = v;
   cmd.w = v * k;
   return clampCommand(cmd, robot, false);
+}
+
+void registerPurePursuitController(ControllerRegistry& registry) {
+  ControllerEntry entry;
+  entry.summary = "pure pursuit of a waypoint, within the base's turning radius";
+  entry.keys = {"lookahead"};
+  entry.make = [](const RobotConfig& robot) {
+    return std::make_unique<PurePursuitController>(robot.controller.waypoint_index,
+                                                   robot.controller.lookahead);
+  };
+  registry.add("pure_pursuit", std::move(entry));
 }
 
 }  // namespace gnm

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/text.h"
+#include "robots/driver_registry.h"
 #include "robots/drivers/camera_image.h"
 
 namespace gnm {
@@ -172,6 +173,15 @@ void ProcessRobot::sendVelocity(const VelocityCommand& cmd) {
 
 void ProcessRobot::sendStop() {
   if (child_) child_->writeLine("stop");
+}
+
+void registerProcessDriver(DriverRegistry& registry) {
+  DriverEntry entry;
+  entry.summary = "a bridge program of yours, spoken to over stdin/stdout";
+  entry.keys = {"command", "args", "startup_timeout", "camera"};
+  entry.make = [](const RobotConfig& c) { return std::make_unique<ProcessRobot>(c); };
+  entry.validate = [entry](const RobotConfig& c) { validateByConstructing(entry, c); };
+  registry.add("process", std::move(entry));
 }
 
 }  // namespace gnm

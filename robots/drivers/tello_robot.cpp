@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "robots/driver_registry.h"
 namespace gnm {
 namespace {
 
@@ -227,6 +228,16 @@ void TelloRobot::stateLoop() {
       fault("battery at " + std::to_string(s->battery) + "%, under min_battery " +
             std::to_string(min_battery_) + "%");
   }
+}
+
+void registerTelloDriver(DriverRegistry& registry) {
+  DriverEntry entry;
+  entry.summary = "a DJI Tello over its Wi-Fi SDK (UDP commands, state and video)";
+  entry.keys = {"address", "command_port",     "state_port",   "video_port", "camera",
+                "takeoff", "response_timeout", "link_timeout", "rc_max",     "min_battery"};
+  entry.make = [](const RobotConfig& c) { return std::make_unique<TelloRobot>(c); };
+  entry.validate = [entry](const RobotConfig& c) { validateByConstructing(entry, c); };
+  registry.add("tello", std::move(entry));
 }
 
 }  // namespace gnm

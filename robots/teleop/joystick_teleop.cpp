@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "core/errors.h"
+#include "robots/teleop/make_teleop.h"
 
 namespace gnm {
 namespace {
@@ -73,6 +74,18 @@ std::optional<VelocityCommand> JoystickTeleop::next(const Frame&) {
   c.w = -axis(o_.axis_w) * robot_.max_w;
   if (robot_.drive == DriveType::kHolonomic) c.vy = -axis(o_.axis_vy) * robot_.max_v;
   return c;
+}
+
+void registerJoystickTeleop(TeleopRegistry& registry) {
+  TeleopEntry entry;
+  entry.usage = "joystick[:DEVICE]";
+  entry.argument = TeleopEntry::Argument::kOptional;
+  entry.make = [](const std::string& device, Robot& robot) -> std::unique_ptr<TeleopSource> {
+    JoystickTeleop::Options options;
+    if (!device.empty()) options.device = device;
+    return std::make_unique<JoystickTeleop>(robot.config(), options);
+  };
+  registry.add("joystick", std::move(entry));
 }
 
 }  // namespace gnm

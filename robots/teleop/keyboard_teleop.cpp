@@ -14,6 +14,8 @@
 
 #include "core/errors.h"
 #include "core/terminal_image.h"
+#include "robots/sim/ground_truth.h"
+#include "robots/teleop/make_teleop.h"
 
 namespace gnm {
 namespace {
@@ -222,6 +224,27 @@ std::optional<VelocityCommand> KeyboardTeleop::next(const Frame& latest) {
   if (quit_) return std::nullopt;
   draw(latest);
   return cmd_;
+}
+
+void registerKeyboardTeleop(TeleopRegistry& registry) {
+  TeleopEntry entry;
+  entry.usage = "keyboard";
+  entry.make = [](const std::string&, Robot& robot) -> std::unique_ptr<TeleopSource> {
+    auto keyboard = std::make_unique<KeyboardTeleop>(robot.config());
+    // In the simulator the status line shows the true pose, to steer a recording by.
+    if (GroundTruth* truth = groundTruthOf(robot))
+      keyboard->setStatus([truth] {
+        char buf[160];
+        const Pose2 p = truth->truePose();
+        std::snprintf(buf, sizeof(buf),
+                      "sim: true x %.2f y %.2f yaw %+.0f deg   clearance %.2f m   collisions %zu",
+                      p.x(), p.y(), p.yaw() * 57.29577951308232, truth->clearance(),
+                      truth->collisionCount());
+        return std::string(buf);
+      });
+    return keyboard;
+  };
+  registry.add("keyboard", std::move(entry));
 }
 
 }  // namespace gnm

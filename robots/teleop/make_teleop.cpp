@@ -1,53 +1,39 @@
 #include "robots/teleop/make_teleop.h"
 
-#include <spdlog/spdlog.h>
-
-#include <cstdio>
-
 #include "core/errors.h"
-#include "robots/sim/ground_truth.h"
-#include "robots/teleop/joystick_teleop.h"
-#include "robots/teleop/keyboard_teleop.h"
-#include "robots/teleop/path_teleop.h"
 
 namespace gnm {
 
+const TeleopRegistry& teleopRegistry() {
+  static const TeleopRegistry registry = [] {
+    TeleopRegistry r("teleop source");
+    registerKeyboardTeleop(r);
+    registerJoystickTeleop(r);
+    registerPathTeleop(r);
+    return r;
+  }();
+  return registry;
+}
+
+std::string teleopUsage() {
+  std::string usage;
+  const TeleopRegistry& sources = teleopRegistry();
+  for (const std::string& name : sources.names())
+    usage += (usage.empty() ? "" : " | ") + sources.find(name)->usage;
+  return usage;
+}
+
 std::unique_ptr<TeleopSource> makeTeleop(const std::string& spec, Robot& robot) {
-  const RobotConfig& config = robot.config();
-  GroundTruth* truth = groundTruthOf(robot);
-  if (spec == "keyboard") {
-    auto k = std::make_unique<KeyboardTeleop>(config);
-    if (truth)
-      k->setStatus([truth] {
-        char buf[160];
-        const Pose2 p = truth->truePose();
-        std::snprintf(buf, sizeof(buf),
-                      "sim: true x %.2f y %.2f yaw %+.0f deg   clearance %.2f m   collisions %zu",
-                      p.x(), p.y(), p.yaw() * 57.29577951308232, truth->clearance(),
-                      truth->collisionCount());
-        return std::string(buf);
-      });
-    return k;
-  }
-  if (spec == "joystick" || spec.rfind("joystick:", 0) == 0) {
-    JoystickTeleop::Options o;
-    if (spec.size() > 9) o.device = spec.substr(9);
-    return std::make_unique<JoystickTeleop>(config, o);
-  }
-  if (spec.rfind("path:", 0) == 0 && spec.size() > 5) {
-    const TeleopPath path = TeleopPath::load(spec.substr(5));
-    PathTeleop::PoseSource pose;
-    if (truth) {
-      pose = [truth] { return truth->truePose(); };
-    } else {
-      spdlog::warn(
-          "path teleop on a robot without ground truth: following the waypoints in the "
-          "odometry frame");
-      pose = [&robot] { return robot.odometry(); };
-    }
-    return std::make_unique<PathTeleop>(path, config, pose);
-  }
-  throw InputError("--teleop '" + spec + "': expected keyboard | joystick[:DEVICE] | path:FILE");
+  const std::size_t colon = spec.find(':');
+  const std::string name = spec.substr(0, colon);
+  const bool has_colon = colon != std::string::npos;
+  const std::string argument = has_colon ? spec.substr(colon + 1) : "";
+  using Argument = TeleopEntry::Argument;
+  const TeleopEntry* entry = teleopRegistry().find(name);
+  const bool fits = entry && !(entry->argument == Argument::kNone && has_colon) &&
+                    !(entry->argument == Argument::kRequired && argument.empty());
+  if (!fits) throw InputError("--teleop '" + spec + "': expected " + teleopUsage());
+  return entry->make(argument, robot);
 }
 
 }  // namespace gnm

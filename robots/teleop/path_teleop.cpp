@@ -1,8 +1,13 @@
 #include "robots/teleop/path_teleop.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+
+#include "robots/sim/ground_truth.h"
+#include "robots/teleop/make_teleop.h"
 
 namespace gnm {
 
@@ -73,5 +78,25 @@ const char* PathTeleop::outcomeName() const {
 }
 
 double PathTeleop::progress() const { return pursuit_ ? pursuit_->progress() : elapsed_; }
+
+void registerPathTeleop(TeleopRegistry& registry) {
+  TeleopEntry entry;
+  entry.usage = "path:FILE";
+  entry.argument = TeleopEntry::Argument::kRequired;
+  entry.make = [](const std::string& file, Robot& robot) -> std::unique_ptr<TeleopSource> {
+    const TeleopPath path = TeleopPath::load(file);
+    PathTeleop::PoseSource pose;
+    if (GroundTruth* truth = groundTruthOf(robot)) {
+      pose = [truth] { return truth->truePose(); };
+    } else {
+      spdlog::warn(
+          "path teleop on a robot without ground truth: following the waypoints in the "
+          "odometry frame");
+      pose = [&robot] { return robot.odometry(); };
+    }
+    return std::make_unique<PathTeleop>(path, robot.config(), pose);
+  };
+  registry.add("path", std::move(entry));
+}
 
 }  // namespace gnm

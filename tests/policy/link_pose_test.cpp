@@ -27,7 +27,7 @@ struct Taught {
   }
   static sim::World generated() {
     sim::GeneratorOptions g;
-    g.style = sim::WorldStyle::kOffice;
+    g.style = "office";
     g.seed = 11;
     return sim::generateWorld(g);
   }

@@ -22,15 +22,13 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Case {
-  sim::WorldStyle style;
+  std::string style;
   CameraModel model;
   double fov_deg;
 };
 
 std::string caseName(const ::testing::TestParamInfo<Case>& info) {
-  const char* const styles[] = {"office", "corridors", "warehouse"};
-  const int style = static_cast<int>(info.param.style);
-  return std::string(style < 3 ? styles[style] : "world") + "_" +
+  return info.param.style + "_" +
          (info.param.model == CameraModel::kPinhole ? "pinhole" : "fisheye");
 }
 
@@ -160,13 +158,12 @@ TEST_P(ParallaxPoseInWorlds, FixesFromTheRobotsOwnMotionWhereTheMapViewsShareNot
       scene.parallax.estimateFromMotion(here, here, Pose2(), map, nominal_motion).has_value());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Worlds, ParallaxPoseInWorlds,
-    ::testing::Values(Case{sim::WorldStyle::kOffice, CameraModel::kPinhole, 90.0},
-                      Case{sim::WorldStyle::kOffice, CameraModel::kFisheye, 120.0},
-                      Case{sim::WorldStyle::kWarehouse, CameraModel::kFisheye, 120.0},
-                      Case{sim::WorldStyle::kCorridors, CameraModel::kPinhole, 90.0}),
-    caseName);
+INSTANTIATE_TEST_SUITE_P(Worlds, ParallaxPoseInWorlds,
+                         ::testing::Values(Case{"office", CameraModel::kPinhole, 90.0},
+                                           Case{"office", CameraModel::kFisheye, 120.0},
+                                           Case{"warehouse", CameraModel::kFisheye, 120.0},
+                                           Case{"corridors", CameraModel::kPinhole, 90.0}),
+                         caseName);
 
 TEST(ParallaxPose, UnrelatedOrBlankViewsGiveNoFix) {
   const CameraConfig cam;

@@ -15,7 +15,7 @@ namespace {
 
 TEST(PlaceVerifier, RecognisesAPlaceSeenWithAMovedCamera) {
   sim::GeneratorOptions g;
-  g.style = sim::WorldStyle::kWarehouse;
+  g.style = "warehouse";
   g.seed = 7;
   const sim::World world = sim::generateWorld(g);
   const sim::OccupancyMap occupancy(world, sim::BodyBand{});

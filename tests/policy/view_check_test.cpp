@@ -39,7 +39,7 @@ class UnsureModel : public DistanceModel {
 struct Office {
   static sim::World generated() {
     sim::GeneratorOptions g;
-    g.style = sim::WorldStyle::kOffice;
+    g.style = "office";
     g.seed = 21;
     return sim::generateWorld(g);
   }

@@ -28,7 +28,7 @@ class BearingFromRotation : public ::testing::TestWithParam<CameraConfig> {};
 
 TEST_P(BearingFromRotation, RecoversTheTurnWithItsSign) {
   sim::GeneratorOptions g;
-  g.style = sim::WorldStyle::kOffice;
+  g.style = "office";
   g.seed = 5;
   const sim::World world = sim::generateWorld(g);
   const CameraConfig cam = GetParam();

@@ -26,16 +26,16 @@ std::uint64_t worldHash(const World& w) {
   return h;
 }
 
-GeneratorOptions small(WorldStyle s, std::uint64_t seed) {
+GeneratorOptions small(const std::string& s, std::uint64_t seed) {
   GeneratorOptions o;
   o.style = s;
   o.seed = seed;
-  o.width = s == WorldStyle::kCampus || s == WorldStyle::kTrail ? 14 : 10;
+  o.width = s == "campus" || s == "trail" ? 14 : 10;
   o.depth = 9;
   return o;
 }
 
-class EveryStyle : public ::testing::TestWithParam<WorldStyle> {};
+class EveryStyle : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryStyle, SameSeedSameWorldOtherSeedOtherWorld) {
   const World a = generateWorld(small(GetParam(), 5));
@@ -70,8 +70,7 @@ TEST_P(EveryStyle, BoundedConnectedAndVaried) {
       reached += geo.at<float>(y, x) >= 0;
     }
   EXPECT_GT(free, 500);
-  EXPECT_GT(reached, 0.8 * free) << toString(GetParam()) << ": reached " << reached << " of "
-                                 << free;
+  EXPECT_GT(reached, 0.8 * free) << GetParam() << ": reached " << reached << " of " << free;
   // Textures and landmarks: many distinct colours.
   std::set<std::uint32_t> colors;
   w.solid().forEachOccupied([&](int, int, int, std::uint32_t c) { colors.insert(c); });
@@ -79,14 +78,14 @@ TEST_P(EveryStyle, BoundedConnectedAndVaried) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Styles, EveryStyle,
-                         ::testing::Values(WorldStyle::kOffice, WorldStyle::kCorridors,
-                                           WorldStyle::kWarehouse, WorldStyle::kCampus,
-                                           WorldStyle::kTrail),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+                         ::testing::Values(std::string("office"), std::string("corridors"),
+                                           std::string("warehouse"), std::string("campus"),
+                                           std::string("trail")),
+                         [](const auto& info) { return info.param; });
 
 TEST(WorldGenerator, StylesByNameAndBadOptions) {
   EXPECT_EQ(worldStyleNames().size(), 5u);
-  for (const auto& n : worldStyleNames()) EXPECT_EQ(toString(parseWorldStyle(n)), n);
+  for (const auto& n : worldStyleNames()) EXPECT_EQ(parseWorldStyle(n), n);
   try {
     parseWorldStyle("castle");
     FAIL();

@@ -197,7 +197,7 @@ TEST(Renderer, FreeRadiusIsTheDistanceToTheNearestVoxel) {
 
 TEST(Renderer, ThreadsAndRunsGiveIdenticalImages) {
   GeneratorOptions g;
-  g.style = WorldStyle::kOffice;
+  g.style = "office";
   g.width = 8;
   g.depth = 6;
   const World w = generateWorld(g);

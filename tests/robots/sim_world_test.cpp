@@ -66,7 +66,7 @@ void expectSameWorld(const World& a, const World& b) {
 
 TEST(World, OtRoundTripKeepsEveryVoxelAndColour) {
   GeneratorOptions o;
-  o.style = WorldStyle::kOffice;
+  o.style = "office";
   o.seed = 3;
   o.width = 8;
   o.depth = 7;
