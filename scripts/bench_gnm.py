@@ -64,8 +64,8 @@ def peak_rss_mib() -> float:
 
 def bench_torch(args, batches):
     import torch
-    import gnm_checkpoint
-    import gnm_preprocess
+    from gnm_tools import checkpoint as gnm_checkpoint
+    from gnm_tools import preprocess as gnm_preprocess
     torch.set_num_threads(args.threads)
     model = gnm_checkpoint.load_checkpoint(args.checkpoint).model
     k = model.context_size
@@ -94,9 +94,9 @@ def bench_torch(args, batches):
 
 def bench_opencv(args, batches):
     import cv2
-    import gnm_opencv
-    import gnm_preprocess
-    cvb, meta = gnm_opencv.OpenCVBundle.from_yaml(args.bundle, args.threads)
+    from gnm_tools import opencv_bundle
+    from gnm_tools import preprocess as gnm_preprocess
+    cvb, meta = opencv_bundle.OpenCVBundle.from_yaml(args.bundle, args.threads)
     k = int(meta["context_size"])
     w, h = meta["image_size"]
     rng = np.random.default_rng(0)

@@ -86,7 +86,7 @@ def main() -> int:
     if args.omp_wait != "default":
         os.environ["OMP_WAIT_POLICY"] = args.omp_wait.upper()
     import torch
-    import gnm_model
+    from gnm_tools import model as gnm_model
     torch.set_num_threads(args.threads)
     results = []
     load0 = os.getloadavg()[0]

@@ -33,7 +33,7 @@ on the same pairs. Scores (overall and per dataset):
              goal image one exposure of exactly +STOPS or -STOPS (the sign drawn per pair)
              plus Gaussian noise of SIGMA levels (default 3, at the network's input size),
              the context unchanged: light that differs between the map and now
-             (gnm_training/photometric.py). Reported as goal_relit.scores (and its pixel
+             (gnm_tools/photometric.py). Reported as goal_relit.scores (and its pixel
              baseline) beside the unchanged-light scores, and goal_relit.pairwise_acc_drop.
   baselines  straight: every waypoint k straight ahead at k times the dataset's mean step
              length (measured on the evaluated observations): endpoint error and cosine;
@@ -53,8 +53,8 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-import gnm_dataset
-import gnm_preprocess
+from gnm_tools import dataset as gnm_dataset
+from gnm_tools import preprocess as gnm_preprocess
 
 TURN_THRESHOLD_DEG = 15.0
 
@@ -317,7 +317,7 @@ class TorchPredictor:
     def predict(self, obs_u8: np.ndarray, goal_u8: np.ndarray, goal_obs: np.ndarray):
         """obs_u8 [M, k+1, H, W, 3], goal_u8 [G, H, W, 3], goal_obs [G] -> dist [G], act."""
         import torch
-        import gnm_model
+        from gnm_tools import model as gnm_model
         fmt = torch.channels_last if self.channels_last else torch.contiguous_format
         was_training = self.model.training
         self.model.eval()
@@ -338,9 +338,9 @@ class BundlePredictor:
     """A bundle NAME.yaml run with OpenCV DNN, as the C++ runtime runs it."""
 
     def __init__(self, yaml_path: str, threads: int = 2) -> None:
-        import gnm_opencv
+        from gnm_tools import opencv_bundle
         try:
-            self.bundle, self.meta = gnm_opencv.OpenCVBundle.from_yaml(yaml_path, threads)
+            self.bundle, self.meta = opencv_bundle.OpenCVBundle.from_yaml(yaml_path, threads)
             self.context_size = int(self.meta["context_size"])
             self.len_traj_pred = int(self.meta["len_traj_pred"])
         except (KeyError, TypeError, ValueError, OSError) as e:
@@ -402,7 +402,7 @@ RELIGHT_NOISE = 3.0  # --goal-noise default: levels of 0..255 at the network's i
 
 def goal_relighting(stops: float, noise: float, seed: int):
     """The goal_transform of the relit figure: photometric.relight_goals with fixed numbers."""
-    from gnm_training import photometric
+    from gnm_tools import photometric
     return lambda goals, pair_ids: photometric.relight_goals(goals, pair_ids, stops, noise, seed)
 
 
@@ -450,7 +450,7 @@ def load_predictor(path: str, threads: int):
             raise gnm_dataset.DataError(f"{path}: bundle lacks a valid image_size / preprocess "
                                         f"({e})") from None
         return p, size, preprocess, bool(m.get("waypoints_normalised", True)), "bundle"
-    import gnm_checkpoint
+    from gnm_tools import checkpoint as gnm_checkpoint
     import export_gnm
     try:
         loaded = gnm_checkpoint.load_checkpoint(path)
@@ -511,7 +511,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="OpenMP idle-thread policy (see train.py --help)")
     args = p.parse_args(argv)
 
-    from gnm_training.omp import set_omp_wait_policy
+    from gnm_tools.omp import set_omp_wait_policy
     set_omp_wait_policy(args.omp_wait)
     import torch
     torch.set_num_threads(max(1, args.threads))

@@ -78,18 +78,18 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-import gnm_checkpoint
-import gnm_model
-import gnm_opencv
-import gnm_preprocess
-from gnm_opencv import OpenCVBundle
+from gnm_tools import checkpoint as gnm_checkpoint
+from gnm_tools import model as gnm_model
+from gnm_tools import opencv_bundle
+from gnm_tools import preprocess as gnm_preprocess
+from gnm_tools.opencv_bundle import OpenCVBundle
 
 OPSET = 10
 DEFAULT_TOLERANCE = 1e-4
 PARITY_BATCH = 20
 ALLOWED_OPS = {"Conv", "Clip", "Add", "GlobalAveragePool", "Flatten", "Gemm", "Relu", "Concat"}
-OBS_INPUTS, OBS_OUTPUTS = gnm_opencv.OBS_INPUTS, gnm_opencv.OBS_OUTPUTS
-GOAL_INPUTS, GOAL_OUTPUTS = gnm_opencv.GOAL_INPUTS, gnm_opencv.GOAL_OUTPUTS
+OBS_INPUTS, OBS_OUTPUTS = opencv_bundle.OBS_INPUTS, opencv_bundle.OBS_OUTPUTS
+GOAL_INPUTS, GOAL_OUTPUTS = opencv_bundle.GOAL_INPUTS, opencv_bundle.GOAL_OUTPUTS
 FRAME_ORDER = ("obs_img: context frames oldest first, current frame last; goal_img: the same "
                "frames followed by the goal image; 3 channels (RGB) per frame")
 PREPROCESS_NOTES = {

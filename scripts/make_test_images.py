@@ -22,7 +22,7 @@ import sys
 
 import cv2
 
-import gnm_preprocess
+from gnm_tools import preprocess as gnm_preprocess
 
 EXTRA = (("wide_1280x720.jpg", 1280, 720), ("narrow_100x90.png", 100, 90),
          ("square_100x100.png", 100, 100), ("portrait_90x120.png", 90, 120),

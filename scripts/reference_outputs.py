@@ -37,8 +37,8 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-import gnm_checkpoint
-import gnm_preprocess
+from gnm_tools import checkpoint as gnm_checkpoint
+from gnm_tools import preprocess as gnm_preprocess
 
 TOLERANCE = 1e-4
 
@@ -211,9 +211,9 @@ def compute(args) -> Dict:
 def opencv_difference(bundle_path: str, obs_img, goal_img, dist, waypoints, encoding,
                       threads: int) -> Dict[str, float]:
     """Run the bundle's graphs in OpenCV on the same tensors; max abs difference from torch."""
-    import gnm_opencv
+    from gnm_tools import opencv_bundle
     try:
-        cvb, _ = gnm_opencv.OpenCVBundle.from_yaml(bundle_path, threads)
+        cvb, _ = opencv_bundle.OpenCVBundle.from_yaml(bundle_path, threads)
     except (KeyError, TypeError, OSError) as e:
         raise InputError(f"{bundle_path}: cannot read its ONNX graphs ({e})") from None
     enc = cvb.encode(obs_img)

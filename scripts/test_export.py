@@ -26,10 +26,11 @@ PYTHON = sys.executable or "/usr/bin/python3"
 sys.path.insert(0, HERE)
 
 
-def run(script, *args):
-    """Run one of the scripts in a fresh interpreter; returns (rc, stdout, stderr)."""
-    proc = subprocess.run([PYTHON, os.path.join(HERE, script), *map(str, args)],
-                          capture_output=True, text=True, cwd=HERE, timeout=300)
+def run(*args):
+    """python3 ARGS (a script of scripts/ and its arguments, or -m MODULE) in scripts/, in a
+    fresh interpreter; returns (rc, stdout, stderr)."""
+    proc = subprocess.run([PYTHON, *map(str, args)], capture_output=True, text=True, cwd=HERE,
+                          timeout=300)
     return proc.returncode, proc.stdout, proc.stderr
 
 
@@ -85,7 +86,7 @@ class ExportTest(unittest.TestCase):
 
     def test_weights_survive_conversion(self):
         import torch
-        import gnm_checkpoint
+        from gnm_tools import checkpoint as gnm_checkpoint
         for ckpt, probe, k, length in ((self.dar, "dar.npz", 5, 5), (self.vint, "vint.npz", 3, 8)):
             loaded = gnm_checkpoint.load_checkpoint(ckpt)
             self.assertEqual(loaded.config["context_size"], k)
@@ -164,7 +165,7 @@ class ExportTest(unittest.TestCase):
         self.assertEqual(goal_img.size, 6 * 15 * 72 * 96)
         u8 = np.fromfile(os.path.join(base, rec["tensors"]["goal1_resized"]["file"]), np.uint8)
         self.assertEqual(rec["tensors"]["goal1_resized"]["shape"], [72, 96, 3])
-        import gnm_preprocess as P
+        from gnm_tools import preprocess as P
         frame = np.fromfile(os.path.join(base, rec["tensors"]["goal1"]["file"]), "<f4")
         mean = np.asarray(P.IMAGENET_MEAN, np.float32)[:, None, None]
         std = np.asarray(P.IMAGENET_STD, np.float32)[:, None, None]
@@ -215,8 +216,8 @@ class ExportTest(unittest.TestCase):
 
     def test_project_checkpoint(self):
         import torch
-        import gnm_checkpoint
-        import gnm_model
+        from gnm_tools import checkpoint as gnm_checkpoint
+        from gnm_tools import model as gnm_model
         torch.manual_seed(0)
         model = gnm_model.GNM(width=0.25, last_channel=128, obs_encoding_size=64,
                               goal_encoding_size=64, goal_hidden_size=64, context_size=2)
@@ -284,7 +285,7 @@ class ExportTest(unittest.TestCase):
 
 class PreprocessTest(unittest.TestCase):
     def test_spec_matches_pillow_and_torch(self):
-        import gnm_preprocess as P
+        from gnm_tools import preprocess as P
         for i, (w, h) in enumerate(((160, 120), (1280, 720), (100, 90), (100, 100),
                                     (90, 120), (171, 128))):
             rgb = P.test_image(w, h, seed=i)
@@ -300,7 +301,7 @@ class PreprocessTest(unittest.TestCase):
                 P.pil_bicubic_resize(crop, 85, 64)))
 
     def test_model_self_check(self):
-        rc, out, err = run("gnm_model.py")
+        rc, out, err = run("-m", "gnm_tools.model")
         self.assertEqual(rc, 0, err)
         self.assertIn("638 state-dict entries, 8,663,797 trainable parameters", out)
 

@@ -77,11 +77,11 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
-import gnm_dataset
-import gnm_preprocess
-from gnm_training import distributed
-from gnm_training import photometric
-from gnm_training.omp import set_omp_wait_policy  # noqa: F401  (train.set_omp_wait_policy)
+from gnm_tools import dataset as gnm_dataset
+from gnm_tools import preprocess as gnm_preprocess
+from gnm_tools import distributed
+from gnm_tools import photometric
+from gnm_tools.omp import set_omp_wait_policy
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 LATEST = "checkpoint_latest.pth"
@@ -185,7 +185,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "and of the goal apart, each over +-LIGHT_STOPS of exposure with "
                         "white balance, contrast, blur and sensor noise, and a little more per "
                         "context frame (a map recorded in other light; "
-                        "gnm_training/photometric.py); shared: the original colour jitter, one "
+                        "gnm_tools/photometric.py); shared: the original colour jitter, one "
                         "draw for the whole sample (how gnm_sim v1 and v2 were trained)")
     g.add_argument("--light-stops", type=float, default=photometric.DEFAULT_STOPS,
                    help="exposure range of --light-augment independent, stops either way "
@@ -341,7 +341,7 @@ def check_args(args) -> None:
 def build_model(args, torch, gnm_model):
     """(model, init record); architecture from --init-from's checkpoint or from the flags."""
     if args.init_from:
-        import gnm_checkpoint
+        from gnm_tools import checkpoint as gnm_checkpoint
         try:
             loaded = gnm_checkpoint.load_checkpoint(args.init_from)
         except gnm_checkpoint.CheckpointError as e:
@@ -822,10 +822,10 @@ def run(args, command: str) -> int:
     import torch
     import torch.nn.functional as F
     import eval_offline
-    import gnm_checkpoint
-    import gnm_model
-    from gnm_training import loader as step_loader
-    from gnm_training.progress import Progress
+    from gnm_tools import checkpoint as gnm_checkpoint
+    from gnm_tools import model as gnm_model
+    from gnm_tools import loader as step_loader
+    from gnm_tools.progress import Progress
 
     device = resolve_device(args.device, torch, dist_.local_rank)
     if args.amp and device.type != "cuda":

@@ -23,7 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPTS = os.path.dirname(HERE)
 sys.path.insert(0, SCRIPTS)
 
-import gnm_dataset  # noqa: E402
+from gnm_tools import dataset as gnm_dataset  # noqa: E402
 import eval_offline  # noqa: E402
 
 FAILURES = []
@@ -226,7 +226,7 @@ def test_cache(tmp: str) -> None:
     b = gnm_dataset.load_split(specs, "train", (85, 64), quiet=True)
     check(len(files) == 1 and np.array_equal(a.frames, b.frames), "frame cache written and "
           "read back identically")
-    import gnm_preprocess
+    from gnm_tools import preprocess as gnm_preprocess
     tr = a.trajectories[0]
     rgb = gnm_preprocess.load_image_rgb(os.path.join(tr.folder, "3.jpg"))
     ref = gnm_preprocess.preprocess_frame(rgb, (85, 64), "crop_4_3_bicubic")

@@ -3,7 +3,7 @@
 
     test_photometric.py
 
-gnm_training/photometric.py: draws stay in the recipe's ranges, the context's and the goal's
+gnm_tools/photometric.py: draws stay in the recipe's ranges, the context's and the goal's
 light are drawn apart (and a little per context frame), apply() does exposure, white balance,
 blur and noise as documented and is reproducible from the draws; train.py's InputMaker draws
 the context and the goal apart under --augment (independent) and gives each shard of a batch
@@ -24,9 +24,9 @@ sys.path.insert(0, os.path.dirname(HERE))
 
 import torch  # noqa: E402
 
-import gnm_dataset  # noqa: E402
+from gnm_tools import dataset as gnm_dataset  # noqa: E402
 import train  # noqa: E402
-from gnm_training import photometric as ph  # noqa: E402
+from gnm_tools import photometric as ph  # noqa: E402
 
 FAILURES = []
 

@@ -119,7 +119,7 @@ def main() -> int:
     tmp = work or tempfile.mkdtemp(prefix="gnm_train_dist_test.")
     t_start = time.time()
     try:
-        import gnm_dataset
+        from gnm_tools import dataset as gnm_dataset
         data = os.path.join(tmp, "data")
         shutil.rmtree(data, ignore_errors=True)
         for d in ("ref", "ddp", "kill", "hung", "bad"):
@@ -304,8 +304,8 @@ def main() -> int:
               "shared=True: the same frames, memory-mapped from the cache")
 
         # ---- atomic checkpoint ---------------------------------------------------------
-        import gnm_checkpoint
-        import gnm_model
+        from gnm_tools import checkpoint as gnm_checkpoint
+        from gnm_tools import model as gnm_model
         path = os.path.join(tmp, "atomic.pth")
         net = gnm_model.GNM(width=0.25, last_channel=64, obs_encoding_size=64,
                             goal_encoding_size=64, goal_hidden_size=64)

@@ -60,7 +60,7 @@ def main() -> int:
     tmp = work or tempfile.mkdtemp(prefix="gnm_train_test.")
     t_start = time.time()
     try:
-        import gnm_dataset
+        from gnm_tools import dataset as gnm_dataset
         data = os.path.join(tmp, "data")
         shutil.rmtree(data, ignore_errors=True)
         gnm_dataset.write_synthetic_dataset(data, datasets=2, trajectories=6, length=32,
@@ -90,7 +90,7 @@ def main() -> int:
         check("resuming at step 4" in p.stdout, "resume starts at step 4")
 
         import torch
-        import gnm_checkpoint
+        from gnm_tools import checkpoint as gnm_checkpoint
         a = torch.load(os.path.join(run_a, "checkpoint_latest.pth"), map_location="cpu")
         b = torch.load(latest, map_location="cpu")
         check(a["training"]["step"] == 8 and b["training"]["step"] == 8, "both at step 8")

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """A bundle's graphs in OpenCV DNN, run the way the C++ runtime runs them (NumPy + cv2 only).
 
 obs_encoder:    obs_img [N, 3(k+1), H, W] -> obs_encoding [N, E]

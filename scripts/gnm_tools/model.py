@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The GNM ("General Navigation Model", Shah et al.) network in PyTorch.
 
 This is the conditioned ("early fusion") architecture of the paper and of the authors' released
@@ -36,7 +35,7 @@ horizon and whose (cos, sin) pairs are L2-normalised (x / max(||x||, 1e-12), as
 torch.nn.functional.normalize). The exported ONNX graph stops before that post-processing
 (``predict_from_encoding`` returns the raw head) and the runtime applies ``postprocess_action``.
 
-Run ``/usr/bin/python3 scripts/gnm_model.py`` for a self-check of the official layout
+Run ``/usr/bin/python3 -m gnm_tools.model`` in scripts/ for a self-check of the official layout
 (638 state-dict entries, 8,663,797 trainable parameters).
 """
 

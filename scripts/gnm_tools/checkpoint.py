@@ -1,5 +1,4 @@
-#!/usr/bin/python3
-"""Read GNM checkpoints -- the authors' released ones and this project's own -- into gnm_model.GNM.
+"""Read GNM checkpoints -- the authors' released ones and this project's own -- into model.GNM.
 
 Official checkpoints (gnm_large.pth & co., and anything drive-any-robot / visualnav-transformer
 training saves) are ``torch.save`` of a dict: {"epoch", "model", "optimizer", "avg_eval_loss"}
@@ -9,18 +8,18 @@ training saves) are ``torch.save`` of a dict: {"epoch", "model", "optimizer", "a
 ``torch.nn.DataParallel``; inside it plain torchvision blocks. Storages may be tagged "cuda:N".
 Unpickling that normally needs the authors' package; here a restricted Unpickler maps
 
-  * the authors' classes (``gnm_train.*``, ``vint_train.*``), this project's ``gnm_model.*``
-    and every ``torchvision.*`` class (ConvNormActivation, Conv2dNormActivation,
-    InvertedResidual, ...) to empty nn.Module stand-ins that keep the unpickled children,
-    parameters, buffers and plain attributes;
+  * the authors' classes (``gnm_train.*``, ``vint_train.*``), this project's ``gnm_tools.*``
+    (``gnm_model.*`` before the package) and every ``torchvision.*`` class
+    (ConvNormActivation, Conv2dNormActivation, InvertedResidual, ...) to empty nn.Module
+    stand-ins that keep the unpickled children, parameters, buffers and plain attributes;
   * torch's own modules, optimizers, schedulers, tensors and storages, NumPy scalars and arrays,
     and a few builtins to themselves;
   * any other global (e.g. a third-party warmup scheduler) to an inert placeholder object:
     nothing outside torch / NumPy is imported or called while loading.
 
-Then the stand-in's state_dict() (``module.`` prefix dropped) is loaded into gnm_model.GNM with
+Then the stand-in's state_dict() (``module.`` prefix dropped) is loaded into model.GNM with
 strict=True; the architecture (context size, horizon, width, encoding sizes) comes from the
-tensor shapes (gnm_model.infer_config), cross-checked with the pickled attributes. A plain state
+tensor shapes (model.infer_config), cross-checked with the pickled attributes. A plain state
 dict (under "model", "state_dict", "model_state", or as the whole file) is accepted too.
 
 This project's checkpoints (the format the training script writes, ``save_project_checkpoint``)
@@ -30,7 +29,7 @@ so they load without this project's code (plain torch.load works):
   format          "gnm-project"
   format_version  1
   architecture    "gnm"
-  config          gnm_model.GNM constructor arguments (GNM.config()): context_size,
+  config          model.GNM constructor arguments (GNM.config()): context_size,
                   len_traj_pred, learn_angle, obs_encoding_size, goal_encoding_size, width,
                   last_channel, goal_hidden_size
   model_state     the GNM state_dict (CPU tensors, official key names)
@@ -56,7 +55,7 @@ from typing import Any, Dict, Mapping, Optional
 import torch
 from torch import nn
 
-import gnm_model
+from gnm_tools import model as gnm_model
 
 PROJECT_FORMAT = "gnm-project"
 PROJECT_FORMAT_VERSION = 1
@@ -115,7 +114,7 @@ class RemappingUnpickler(pickle.Unpickler):
 
     def find_class(self, module: str, name: str):
         top = module.split(".")[0]
-        if top in AUTHOR_MODULE_PREFIXES or top in ("torchvision", "gnm_model"):
+        if top in AUTHOR_MODULE_PREFIXES or top in ("torchvision", "gnm_tools", "gnm_model"):
             RemappingUnpickler.remapped.add(f"{module}.{name}")
             return _stand_in(StandInModule, module, name)
         if top == "torch" and _torch_global_ok(module, name):
@@ -359,7 +358,7 @@ def _load_project(path: str, ckpt: Mapping) -> LoadedCheckpoint:
     loss = {k: float(v) for k, v in training.items()
             if "loss" in k and _to_float(v) is not None}
     return LoadedCheckpoint(model=model, config=model.config(), source_format=PROJECT_FORMAT,
-                            source_class="gnm_model.GNM",
+                            source_class="gnm_tools.model.GNM",
                             epoch=int(epoch) if isinstance(epoch, (int, float)) else None,
                             loss=loss or None, data=dict(ckpt.get("data") or {}),
                             training=training)

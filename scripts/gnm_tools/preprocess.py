@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Image preprocessing for GNM bundles: the reference (the authors' libraries) and its spec.
 
 A bundle's ``preprocess`` key names one of two pipelines. Both start from an 8-bit RGB image
@@ -47,8 +46,8 @@ the goal input) the goal image: obs_img = [f_{t-k}, ..., f_t], goal_img = [f_{t-
      (Torch's kernel; an FMA-contracting compiler may differ from it by an ulp or so.)
   3. ImageNet normalisation as above.
 
-Run this file to check the NumPy spec against Pillow / torch and to print how far OpenCV's
-own resizers are from Pillow's bicubic.
+``/usr/bin/python3 -m gnm_tools.preprocess`` in scripts/ checks the NumPy spec against Pillow /
+torch and prints how far OpenCV's own resizers are from Pillow's bicubic.
 """
 
 import math
