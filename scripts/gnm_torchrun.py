@@ -13,31 +13,9 @@ This launcher fixes the parse and runs torch.distributed.run.main unchanged: the
 rendezvous and elastic agent, not one of ours. Where torchrun is not broken it changes nothing.
 """
 
-import re
 import sys
 
-
-def _patch() -> None:
-    from torch.distributed.elastic.multiprocessing import api
-    Std = api.Std
-    try:
-        if Std.from_str("0") is not None and Std.from_str("3") is not None:
-            return
-    except Exception:  # noqa: BLE001 - patch below
-        pass
-
-    def from_str(cls, vm: str):
-        if re.fullmatch(r"\d", vm):
-            return cls(int(vm))
-        if re.fullmatch(r"(\d:\d,)*\d:\d", vm):
-            return {int(i): cls(int(v)) for i, v in (m.split(":") for m in vm.split(","))}
-        raise ValueError(f"{vm} does not match <digit> or <digit:digit,...>")
-
-    Std.from_str = classmethod(from_str)
-
+from gnm_tools.torchrun import main
 
 if __name__ == "__main__":
-    _patch()
-    from torch.distributed.run import main
-    sys.argv[0] = "torchrun"
     sys.exit(main())

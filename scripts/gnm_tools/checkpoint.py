@@ -73,7 +73,7 @@ class StandInModule(nn.Module):
 
     def forward(self, *args, **kwargs):  # pragma: no cover - never called
         raise RuntimeError(f"stand-in for {self.stand_in_for} cannot run; load its state "
-                           "dict into gnm_model.GNM instead")
+                           "dict into gnm_tools.model.GNM instead")
 
 
 class Placeholder:
@@ -244,7 +244,7 @@ def _build(path: str, state: Dict[str, torch.Tensor], config: Dict[str, Any]) ->
     except RuntimeError as e:
         first = str(e).strip().splitlines()
         detail = " ".join(line.strip() for line in first[:3])
-        raise CheckpointError(f"{path}: weights do not fit gnm_model.GNM(**{config}) "
+        raise CheckpointError(f"{path}: weights do not fit gnm_tools.model.GNM(**{config}) "
                               f"with strict=True: {detail[:400]}") from None
     return model.eval()
 

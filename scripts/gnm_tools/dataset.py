@@ -65,9 +65,10 @@ Bad data (missing image, malformed pickle, too-short trajectory, missing or empt
 DataError naming the file with ``on_bad_data="stop"``; with ``"skip"`` the trajectory (or the
 dataset's split) is left out with a one-line warning on stderr.
 
-Command line: ``gnm_dataset.py check DATA`` (scripts/) validates and summarises a dataset (exit 2 on bad
-data); ``gnm_dataset.py synth OUT`` writes a small synthetic dataset in this format (a
-reference for writers of the format, and the toy data of the pipeline test).
+Command line (main; scripts/gnm_dataset.py): ``gnm_dataset.py check DATA`` validates and
+summarises a dataset (exit 2 on bad data); ``gnm_dataset.py synth OUT`` writes a small synthetic
+dataset in this format (a reference for writers of the format, and the toy data of the pipeline
+test).
 """
 
 import argparse
@@ -975,16 +976,6 @@ def write_synthetic_dataset(out: str, datasets: int = 2, trajectories: int = 6,
 # ----------------------------------------------------------------------------------------------
 # command line
 
-def parse_image_size(text: str) -> Tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}': expected WIDTHxHEIGHT, e.g. 85x64") from None
-    if w < 32 or h < 32:
-        raise argparse.ArgumentTypeError(f"'{text}': width and height must be >= 32")
-    return w, h
-
-
 def _cmd_check(args) -> int:
     specs = load_specs(args.data, args.datasets)
     report: Dict[str, Any] = {}
@@ -1036,7 +1027,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     c.add_argument("--datasets", type=lambda s: s.split(","), default=None,
                    help="comma-separated dataset names (default: all)")
     c.add_argument("--splits", default="train,test", help="splits to check (default train,test)")
-    c.add_argument("--image-size", type=parse_image_size, default=(85, 64))
+    c.add_argument("--image-size", type=gnm_preprocess.parse_image_size, default=(85, 64))
     c.add_argument("--preprocess", default=gnm_preprocess.CROP_4_3_BICUBIC,
                    choices=gnm_preprocess.PREPROCESS_METHODS)
     c.add_argument("--on-bad-data", choices=BAD_DATA_CHOICES, default="stop")
@@ -1050,7 +1041,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     s.add_argument("--datasets", type=int, default=2)
     s.add_argument("--trajectories", type=int, default=6, help="per dataset")
     s.add_argument("--length", type=int, default=40, help="frames per trajectory")
-    s.add_argument("--image-size", type=parse_image_size, default=(160, 120))
+    s.add_argument("--image-size", type=gnm_preprocess.parse_image_size, default=(160, 120))
     s.add_argument("--seed", type=int, default=0)
     args = p.parse_args(argv)
     try:

@@ -50,6 +50,7 @@ the goal input) the goal image: obs_img = [f_{t-k}, ..., f_t], goal_img = [f_{t-
 torch and prints how far OpenCV's own resizers are from Pillow's bicubic.
 """
 
+import argparse
 import math
 import sys
 from typing import Sequence, Tuple
@@ -71,6 +72,17 @@ _BICUBIC_A = -0.5
 
 class ImageError(ValueError):
     """An image file is missing, unreadable, or has the wrong shape."""
+
+
+def parse_image_size(text: str) -> Tuple[int, int]:
+    """--image-size WIDTHxHEIGHT (each at least 32) for argparse."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': expected WIDTHxHEIGHT, e.g. 85x64") from None
+    if w < 32 or h < 32:
+        raise argparse.ArgumentTypeError(f"'{text}': width and height must be >= 32")
+    return w, h
 
 
 def canonical_preprocess(name: str) -> str:

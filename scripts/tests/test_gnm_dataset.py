@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks of scripts/gnm_dataset.py and the statistics of eval_offline.py (no training).
+"""Checks of gnm_tools/dataset.py and the statistics of gnm_tools/evaluation.py (no training).
 
     test_gnm_dataset.py [--keep]
 
@@ -24,7 +24,8 @@ SCRIPTS = os.path.dirname(HERE)
 sys.path.insert(0, SCRIPTS)
 
 from gnm_tools import dataset as gnm_dataset  # noqa: E402
-import eval_offline  # noqa: E402
+from gnm_tools import evaluation  # noqa: E402
+from gnm_tools import network_input  # noqa: E402
 
 FAILURES = []
 
@@ -109,17 +110,17 @@ def test_labels() -> None:
 def test_metrics() -> None:
     a = np.array([1.0, 2.0, 2.0, 5.0, 3.0, 3.0, 3.0, 0.5])
     b = np.array([2.0, 1.0, 4.0, 4.0, 7.0, 6.0, 6.0, 0.0])
-    ours = eval_offline.spearman(a, b)
+    ours = evaluation.spearman(a, b)
     try:
         from scipy.stats import spearmanr
         ref = float(spearmanr(a, b).correlation)
         check(abs(ours - ref) < 1e-12, f"spearman with ties = scipy ({ours:.6f})")
     except ImportError:
-        check(abs(eval_offline.spearman(np.arange(5.0), np.arange(5.0) ** 2) - 1) < 1e-12,
+        check(abs(evaluation.spearman(np.arange(5.0), np.arange(5.0) ** 2) - 1) < 1e-12,
               "spearman of a monotone map is 1 (no scipy)")
-    check(abs(eval_offline.spearman(np.arange(6.0), -np.arange(6.0)) + 1) < 1e-12,
+    check(abs(evaluation.spearman(np.arange(6.0), -np.arange(6.0)) + 1) < 1e-12,
           "spearman reversed = -1")
-    check(math.isnan(eval_offline.spearman(np.ones(4), np.arange(4.0))), "constant -> NaN")
+    check(math.isnan(evaluation.spearman(np.ones(4), np.arange(4.0))), "constant -> NaN")
 
     T = 60
     i = np.arange(T)
@@ -129,13 +130,13 @@ def test_metrics() -> None:
     ev = gnm_dataset.build_eval_set(s, 10, 2)
     perfect = ev.goal_dist.astype(np.float32) + 0.01 * ev.goal_negative
     acts = ev.actions[ev.goal_obs]
-    r = eval_offline.score(ev, data, perfect, acts)["all"]
+    r = evaluation.score(ev, data, perfect, acts)["all"]
     check(r["pairwise_acc_far"] == 1.0 and r["pairwise_acc_negative"] == 1.0 and
           abs(r["spearman_per_obs"] - 1) < 1e-12, "perfect distances score 1")
     check(r["endpoint_error"] < 1e-6 and abs(r["waypoint_cos_sim"] - 1) < 1e-6 and
           r["straight_endpoint_error"] < 1e-6, "perfect waypoints: error 0, cosine 1; "
           "straight baseline exact on straight data")
-    r = eval_offline.score(ev, data, -perfect, acts)["all"]
+    r = evaluation.score(ev, data, -perfect, acts)["all"]
     check(r["pairwise_acc_far"] == 0.0, "reversed distances score 0")
 
 
@@ -230,7 +231,7 @@ def test_cache(tmp: str) -> None:
     tr = a.trajectories[0]
     rgb = gnm_preprocess.load_image_rgb(os.path.join(tr.folder, "3.jpg"))
     ref = gnm_preprocess.preprocess_frame(rgb, (85, 64), "crop_4_3_bicubic")
-    mine = eval_offline.to_network_input(a.frames[None, tr.start + 3:tr.start + 4])[0].numpy()
+    mine = network_input.to_network_input(a.frames[None, tr.start + 3:tr.start + 4])[0].numpy()
     check(np.abs(ref - mine).max() < 1e-5, "cached frames + to_network_input = the bundle's "
           "preprocess_frame (crop 4:3, Pillow bicubic, ImageNet)")
 

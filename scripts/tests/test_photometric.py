@@ -5,10 +5,10 @@
 
 gnm_tools/photometric.py: draws stay in the recipe's ranges, the context's and the goal's
 light are drawn apart (and a little per context frame), apply() does exposure, white balance,
-blur and noise as documented and is reproducible from the draws; train.py's InputMaker draws
-the context and the goal apart under --augment (independent) and gives each shard of a batch
-the rows of the whole batch; relight_goals changes exposure by exactly +-STOPS, per pair
-whatever the batch; eval_offline.evaluate reports goal_relit beside the unchanged scores.
+blur and noise as documented and is reproducible from the draws; train.py's InputMaker
+(gnm_tools/batches.py) draws the context and the goal apart under --augment (independent) and
+gives each shard of a batch the rows of the whole batch; relight_goals changes exposure by exactly +-STOPS, per pair
+whatever the batch; evaluation.evaluate reports goal_relit beside the unchanged scores.
 Exit 0 when all pass.
 """
 
@@ -25,8 +25,8 @@ sys.path.insert(0, os.path.dirname(HERE))
 import torch  # noqa: E402
 
 from gnm_tools import dataset as gnm_dataset  # noqa: E402
-import train  # noqa: E402
 from gnm_tools import photometric as ph  # noqa: E402
+from gnm_tools.batches import InputMaker  # noqa: E402
 
 FAILURES = []
 
@@ -117,7 +117,7 @@ def test_input_maker() -> None:
     frames, batch = tiny_batch()
     args = argparse.Namespace(augment=True, light_augment="independent", light_stops=1.0,
                               flip=False, turn_weight=1.0, no_channels_last=False)
-    maker = train.InputMaker(frames, args, torch)
+    maker = InputMaker(frames, args, torch)
     full = maker(batch, np.random.default_rng(5))
     halves = [maker(batch, np.random.default_rng(5), (lo, lo + 4)) for lo in (0, 4)]
     check(all(torch.equal(torch.cat([h[i] for h in halves]), full[i]) for i in range(2)),
@@ -129,12 +129,12 @@ def test_input_maker() -> None:
     cur, gl = obs[:, -3:], goal
     check(float((cur - gl).abs().amax(dim=(1, 2, 3)).min()) > 0.05,
           "the goal's light is drawn apart from the context's")
-    plain = train.InputMaker(frames, argparse.Namespace(
+    plain = InputMaker(frames, argparse.Namespace(
         augment=False, light_augment="independent", light_stops=1.0, flip=False,
         turn_weight=1.0, no_channels_last=False), torch)
     obs, goal = plain(batch, np.random.default_rng(6))[:2]
     check(torch.equal(obs[:, -3:], goal), "without --augment the goal is the frame as recorded")
-    shared = train.InputMaker(frames, argparse.Namespace(
+    shared = InputMaker(frames, argparse.Namespace(
         augment=True, light_augment="shared", light_stops=1.0, flip=False, turn_weight=1.0,
         no_channels_last=False), torch)
     prep = shared.prepare(batch, np.random.default_rng(6))
@@ -157,7 +157,7 @@ def test_relight_goals() -> None:
 
 
 def test_eval_relit() -> None:
-    import eval_offline
+    from gnm_tools import evaluation
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:
         gnm_dataset.write_synthetic_dataset(tmp, datasets=1, trajectories=4, length=30,
@@ -178,7 +178,7 @@ def test_eval_relit() -> None:
                 d = np.abs(cur - goal_u8.astype(np.float32)).mean((1, 2, 3))
                 return d, np.zeros((len(goal_obs), 5, 4), np.float32)
 
-        out = eval_offline.evaluate(PixelPredictor(), data, sampler, ev, pixel_baseline=True,
+        out = evaluation.evaluate(PixelPredictor(), data, sampler, ev, pixel_baseline=True,
                                     relight=(1.0, 3.0, 1))
         rel = out.get("goal_relit", {})
         check({"stops", "noise", "scores", "pixel_baseline", "pairwise_acc_drop"} <= set(rel),

@@ -262,7 +262,7 @@ def main() -> int:
 
         # ---- a weighted mixture from another folder, authors' split keys ----------------
         import numpy as np
-        import train as train_mod
+        from gnm_tools import training
         mix = os.path.join(tmp, "mix")
         os.makedirs(mix, exist_ok=True)
         with open(os.path.join(mix, "data_config.yaml"), "w") as f:
@@ -282,14 +282,14 @@ def main() -> int:
               "mixture config: weights, the authors' spacing for 'recon'")
         split = gnm_dataset.load_split(specs, "train", (42, 32), cache_dir=None, quiet=True)
         smp = gnm_dataset.Sampler(split, 5, 5)
-        prob = train_mod.dataset_sampling(smp, "proportional")
+        prob = training.dataset_sampling(smp, "proportional")
         ds = smp.traj_ds[smp.sample_traj]
         n = np.bincount(ds)
         share = [float(prob[ds == i].sum()) for i in (0, 1)]
         want = 3 * n[0] / (3 * n[0] + n[1])
         check(abs(share[0] - want) < 1e-9, f"dataset shares follow weight x size "
                                            f"({share[0]:.3f} vs {want:.3f})")
-        check(train_mod.dataset_sampling(
+        check(training.dataset_sampling(
             gnm_dataset.Sampler(gnm_dataset.load_split(gnm_dataset.load_specs([data]), "train",
                                                        (42, 32), cache_dir=None, quiet=True),
                                 5, 5), "proportional") is None,
