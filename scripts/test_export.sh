@@ -3,4 +3,4 @@
 # preprocessing spec). Needs Debian's python3 with torch, torchvision, onnx, cv2, PIL, yaml.
 set -e
 cd "$(dirname "$0")"
-exec /usr/bin/python3 test_export.py "$@"
+exec /usr/bin/python3 tests/test_export.py "$@"

@@ -43,8 +43,12 @@ gnm_test_folder(e2e e2e gnm_model)
 
 # The Python tools (checkpoint conversion and export, dataset loader, training pipeline) have
 # their own self-tests; they run with the rest of the suite (label "python").
-add_test(NAME python_export COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/test_export.py)
+add_test(NAME python_export COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_export.py)
 add_test(NAME python_dataset COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_gnm_dataset.py)
+# The gnm_tools package: every module imports, no import cycle, thin entry points (~2 s).
+add_test(NAME python_package_imports
+         COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_package_imports.py)
+set_tests_properties(python_package_imports PROPERTIES LABELS python TIMEOUT 900)
 # Photometric augmentation (the goal's light drawn apart) and the relit offline figure (~5 s).
 add_test(NAME python_photometric
          COMMAND ${GNM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/tests/test_photometric.py)

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Self-test of the Python model side: checkpoint -> bundle -> reference outputs.
 
-    /usr/bin/python3 scripts/test_export.py [-v]      (or scripts/test_export.sh)
+    /usr/bin/python3 scripts/tests/test_export.py [-v]      (or scripts/test_export.sh)
 
 Builds small random checkpoints the way the authors save them (make_authors_checkpoint.py),
 converts them in fresh processes (export_gnm.py, which has never seen the authors' classes),
 and checks the bundle, the weights (PyTorch answers of the authors'-style module equal those of
-gnm_model.GNM after conversion), OpenCV parity, the preprocessing spec, the project checkpoint
+gnm_tools.model.GNM after conversion), OpenCV parity, the preprocessing spec, the project checkpoint
 format, and the exit codes and messages for bad input. About 40 s on 2 cores.
 """
 
@@ -22,14 +22,15 @@ import numpy as np
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPTS = os.path.dirname(HERE)
 PYTHON = sys.executable or "/usr/bin/python3"
-sys.path.insert(0, HERE)
+sys.path.insert(0, SCRIPTS)
 
 
 def run(*args):
     """python3 ARGS (a script of scripts/ and its arguments, or -m MODULE) in scripts/, in a
     fresh interpreter; returns (rc, stdout, stderr)."""
-    proc = subprocess.run([PYTHON, *map(str, args)], capture_output=True, text=True, cwd=HERE,
+    proc = subprocess.run([PYTHON, *map(str, args)], capture_output=True, text=True, cwd=SCRIPTS,
                           timeout=300)
     return proc.returncode, proc.stdout, proc.stderr
 
@@ -66,10 +67,10 @@ class ExportTest(unittest.TestCase):
         args = [ckpt, "--out", self.path(name), *extra]
         if fresh:
             return run("export_gnm.py", *args)
-        import export_gnm
+        from gnm_tools import export
         out, err = io.StringIO(), io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            rc = export_gnm.main([str(a) for a in args])
+            rc = export.main([str(a) for a in args])
         return rc, out.getvalue(), err.getvalue()
 
     def load_yaml(self, path):
