@@ -237,13 +237,19 @@ def load_data_config(path: str, only: Optional[Sequence[str]] = None) -> List[Da
     if not specs:
         raise DataError(f"{path}: every dataset is marked available: false")
     if only:
-        known = {s.name: s for s in specs}
-        missing = [n for n in only if n not in known]
-        if missing:
-            raise DataError(f"{path}: no dataset named {', '.join(missing)} (it has "
-                            f"{', '.join(sorted(known))})")
-        specs = [known[n] for n in only]
+        specs = _named(specs, only, lambda missing, known: f"{path}: no dataset named "
+                       f"{missing} (it has {known})")
     return specs
+
+
+def _named(specs: List[DatasetSpec], only: Sequence[str], message) -> List[DatasetSpec]:
+    """The specs named in ``only``, in its order; DataError(message(missing, known)) if some
+    are not there (both comma-separated names)."""
+    known = {s.name: s for s in specs}
+    missing = [n for n in only if n not in known]
+    if missing:
+        raise DataError(message(", ".join(missing), ", ".join(sorted(known))))
+    return [known[n] for n in only]
 
 
 def load_specs(sources: Sequence[str], only: Optional[Sequence[str]] = None
@@ -259,12 +265,8 @@ def load_specs(sources: Sequence[str], only: Optional[Sequence[str]] = None
                             f"{seen[s.name]}; dataset names must be unique")
         seen[s.name] = s.config_file
     if only:
-        known = {s.name: s for s in specs}
-        missing = [n for n in only if n not in known]
-        if missing:
-            raise DataError(f"no dataset named {', '.join(missing)} in "
-                            f"{', '.join(sources)} (known: {', '.join(sorted(known))})")
-        specs = [known[n] for n in only]
+        specs = _named(specs, only, lambda missing, known: f"no dataset named {missing} in "
+                       f"{', '.join(sources)} (known: {known})")
     return specs
 
 

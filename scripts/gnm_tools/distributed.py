@@ -104,22 +104,19 @@ class Dist:
     # -- collectives (no-ops in a world of one) ---------------------------------------------
     def agree(self, flags: Sequence[int]) -> List[int]:
         """Element-wise max of small integer flags over all ranks (one gloo all_reduce)."""
-        if not self.enabled:
-            return [int(f) for f in flags]
-        import torch
-        import torch.distributed as dist
-        t = torch.tensor([int(f) for f in flags], dtype=torch.int64)
-        self._call(dist.all_reduce, t, op=dist.ReduceOp.MAX, group=self.ctrl)
-        return [int(v) for v in t.tolist()]
+        return self._max_flags(flags, self.ctrl)
 
     def agree_slow(self, flags: Sequence[int]) -> List[int]:
         """agree() on the long-timeout group (after work of one rank that may take minutes)."""
+        return self._max_flags(flags, self.slow)
+
+    def _max_flags(self, flags: Sequence[int], group) -> List[int]:
         if not self.enabled:
             return [int(f) for f in flags]
         import torch
         import torch.distributed as dist
         t = torch.tensor([int(f) for f in flags], dtype=torch.int64)
-        self._call(dist.all_reduce, t, op=dist.ReduceOp.MAX, group=self.slow)
+        self._call(dist.all_reduce, t, op=dist.ReduceOp.MAX, group=group)
         return [int(v) for v in t.tolist()]
 
     def sum_floats(self, values: Sequence[float]) -> List[float]:
