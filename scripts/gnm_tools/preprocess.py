@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """Image preprocessing for GNM bundles: the reference (the authors' libraries) and its spec.
 
 A bundle's ``preprocess`` key names one of two pipelines. Both start from an 8-bit RGB image
@@ -47,10 +46,11 @@ the goal input) the goal image: obs_img = [f_{t-k}, ..., f_t], goal_img = [f_{t-
      (Torch's kernel; an FMA-contracting compiler may differ from it by an ulp or so.)
   3. ImageNet normalisation as above.
 
-Run this file to check the NumPy spec against Pillow / torch and to print how far OpenCV's
-own resizers are from Pillow's bicubic.
+``/usr/bin/python3 -m gnm_tools.preprocess`` in scripts/ checks the NumPy spec against Pillow /
+torch and prints how far OpenCV's own resizers are from Pillow's bicubic.
 """
 
+import argparse
 import math
 import sys
 from typing import Sequence, Tuple
@@ -72,6 +72,17 @@ _BICUBIC_A = -0.5
 
 class ImageError(ValueError):
     """An image file is missing, unreadable, or has the wrong shape."""
+
+
+def parse_image_size(text: str) -> Tuple[int, int]:
+    """--image-size WIDTHxHEIGHT (each at least 32) for argparse."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}': expected WIDTHxHEIGHT, e.g. 85x64") from None
+    if w < 32 or h < 32:
+        raise argparse.ArgumentTypeError(f"'{text}': width and height must be >= 32")
+    return w, h
 
 
 def canonical_preprocess(name: str) -> str:

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Self-test of the Python model side: checkpoint -> bundle -> reference outputs.
 
-    /usr/bin/python3 scripts/test_export.py [-v]      (or scripts/test_export.sh)
+    /usr/bin/python3 scripts/tests/test_export.py [-v]      (or scripts/test_export.sh)
 
 Builds small random checkpoints the way the authors save them (make_authors_checkpoint.py),
 converts them in fresh processes (export_gnm.py, which has never seen the authors' classes),
 and checks the bundle, the weights (PyTorch answers of the authors'-style module equal those of
-gnm_model.GNM after conversion), OpenCV parity, the preprocessing spec, the project checkpoint
+gnm_tools.model.GNM after conversion), OpenCV parity, the preprocessing spec, the project checkpoint
 format, and the exit codes and messages for bad input. About 40 s on 2 cores.
 """
 
@@ -22,14 +22,16 @@ import numpy as np
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPTS = os.path.dirname(HERE)
 PYTHON = sys.executable or "/usr/bin/python3"
-sys.path.insert(0, HERE)
+sys.path.insert(0, SCRIPTS)
 
 
-def run(script, *args):
-    """Run one of the scripts in a fresh interpreter; returns (rc, stdout, stderr)."""
-    proc = subprocess.run([PYTHON, os.path.join(HERE, script), *map(str, args)],
-                          capture_output=True, text=True, cwd=HERE, timeout=300)
+def run(*args):
+    """python3 ARGS (a script of scripts/ and its arguments, or -m MODULE) in scripts/, in a
+    fresh interpreter; returns (rc, stdout, stderr)."""
+    proc = subprocess.run([PYTHON, *map(str, args)], capture_output=True, text=True, cwd=SCRIPTS,
+                          timeout=300)
     return proc.returncode, proc.stdout, proc.stderr
 
 
@@ -65,10 +67,10 @@ class ExportTest(unittest.TestCase):
         args = [ckpt, "--out", self.path(name), *extra]
         if fresh:
             return run("export_gnm.py", *args)
-        import export_gnm
+        from gnm_tools import export
         out, err = io.StringIO(), io.StringIO()
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            rc = export_gnm.main([str(a) for a in args])
+            rc = export.main([str(a) for a in args])
         return rc, out.getvalue(), err.getvalue()
 
     def load_yaml(self, path):
@@ -85,7 +87,7 @@ class ExportTest(unittest.TestCase):
 
     def test_weights_survive_conversion(self):
         import torch
-        import gnm_checkpoint
+        from gnm_tools import checkpoint as gnm_checkpoint
         for ckpt, probe, k, length in ((self.dar, "dar.npz", 5, 5), (self.vint, "vint.npz", 3, 8)):
             loaded = gnm_checkpoint.load_checkpoint(ckpt)
             self.assertEqual(loaded.config["context_size"], k)
@@ -164,7 +166,7 @@ class ExportTest(unittest.TestCase):
         self.assertEqual(goal_img.size, 6 * 15 * 72 * 96)
         u8 = np.fromfile(os.path.join(base, rec["tensors"]["goal1_resized"]["file"]), np.uint8)
         self.assertEqual(rec["tensors"]["goal1_resized"]["shape"], [72, 96, 3])
-        import gnm_preprocess as P
+        from gnm_tools import preprocess as P
         frame = np.fromfile(os.path.join(base, rec["tensors"]["goal1"]["file"]), "<f4")
         mean = np.asarray(P.IMAGENET_MEAN, np.float32)[:, None, None]
         std = np.asarray(P.IMAGENET_STD, np.float32)[:, None, None]
@@ -215,8 +217,8 @@ class ExportTest(unittest.TestCase):
 
     def test_project_checkpoint(self):
         import torch
-        import gnm_checkpoint
-        import gnm_model
+        from gnm_tools import checkpoint as gnm_checkpoint
+        from gnm_tools import model as gnm_model
         torch.manual_seed(0)
         model = gnm_model.GNM(width=0.25, last_channel=128, obs_encoding_size=64,
                               goal_encoding_size=64, goal_hidden_size=64, context_size=2)
@@ -284,7 +286,7 @@ class ExportTest(unittest.TestCase):
 
 class PreprocessTest(unittest.TestCase):
     def test_spec_matches_pillow_and_torch(self):
-        import gnm_preprocess as P
+        from gnm_tools import preprocess as P
         for i, (w, h) in enumerate(((160, 120), (1280, 720), (100, 90), (100, 100),
                                     (90, 120), (171, 128))):
             rgb = P.test_image(w, h, seed=i)
@@ -300,7 +302,7 @@ class PreprocessTest(unittest.TestCase):
                 P.pil_bicubic_resize(crop, 85, 64)))
 
     def test_model_self_check(self):
-        rc, out, err = run("gnm_model.py")
+        rc, out, err = run("-m", "gnm_tools.model")
         self.assertEqual(rc, 0, err)
         self.assertIn("638 state-dict entries, 8,663,797 trainable parameters", out)
 
