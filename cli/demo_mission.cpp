@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/image_file.h"
 #include "cli/run_paths.h"
 #include "cli/self_process.h"
 #include "core/errors.h"
@@ -161,9 +162,8 @@ int demoMission(CommandContext& ctx, const DemoMissionArgs& a) {
     throw std::runtime_error("demo: the patrol exited " + std::to_string(rc) +
                              " (its mission: " + mission.string() + ")");
   const fs::path picture = out / "patrol.png";
-  if (!cv::imwrite(picture.string(),
-                   drawPatrol(world, runs, RobotCatalog().load(kRobot).geometry.radius)))
-    throw InputError(picture.string() + ": cannot write a PNG there");
+  app::writeImageFile(picture.string(),
+                      drawPatrol(world, runs, RobotCatalog().load(kRobot).geometry.radius));
   if (a.json) {
     JsonWriter j;
     j.beginObject().field("event", "demo").field("completed", rc == 0);

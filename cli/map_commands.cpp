@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "app/image_file.h"
 #include "app/interrupt_scope.h"
 #include "app/map_building.h"
 #include "app/robot_from_flags.h"
@@ -480,12 +481,7 @@ void registerMapCommands(CLI::App& app, CommandContext& ctx) {
         const TopoMap m = store.load();
         NodeImages images(store.dir());
         const cv::Mat picture = renderMap(m, images, *opt);
-        bool ok = false;
-        try {
-          ok = cv::imwrite(*out, picture);
-        } catch (const cv::Exception&) {
-        }
-        if (!ok) throw InputError(*out + ": cannot write a PNG there");
+        app::writeImageFile(*out, picture);
         ctx.out << "wrote " << *out << " (" << picture.cols << "x" << picture.rows << ", "
                 << m.nodeCount() << " nodes, " << m.edgeCount() << " edges)\n";
         return 0;

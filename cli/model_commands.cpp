@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "app/image_file.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -137,7 +138,7 @@ void drawPrediction(const cv::Mat& frame, const GnmPrediction& p, const RobotCon
   label << std::fixed << std::setprecision(2) << "distance " << p.distance;
   cv::putText(canvas, label.str(), {8, canvas.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
               {255, 255, 255}, 2, cv::LINE_AA);
-  if (!cv::imwrite(path, canvas)) throw InputError(path + ": cannot write the PNG");
+  app::writeImageFile(path, canvas);
 }
 
 struct ModelOptions {

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/image_file.h"
 #include "cli/command_context.h"
 #include "cli/run_paths.h"
 #include "core/errors.h"
@@ -165,12 +166,7 @@ void registerRunCommands(CLI::App& app, CommandContext& ctx) {
         if (world->empty() && !w.empty() && !fs::exists(w))
           throw InputError(*dir + ": the run's world " + w + " is gone (give --world W.ot)");
         const cv::Mat picture = drawRun(d, w);
-        bool ok = false;
-        try {
-          ok = cv::imwrite(*out, picture);
-        } catch (const cv::Exception&) {
-        }
-        if (!ok) throw InputError(*out + ": cannot write a PNG there");
+        app::writeImageFile(*out, picture);
         ctx.out << "wrote " << *out << " (" << picture.cols << "x" << picture.rows << ", "
                 << d.steps.size() << " steps, " << d.meta.outcome
                 << (w.empty() ? ", odometry only" : ", over " + w) << ")\n";

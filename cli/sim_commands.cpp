@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "app/image_file.h"
 #include "app/interrupt_scope.h"
 #include "app/robot_from_flags.h"
 #include "app/teleop_drive.h"
@@ -49,18 +50,6 @@ std::string fmt(double v, int precision = 3) {
 
 std::string poseText(const Pose2& p) {
   return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.yaw()) + ")";
-}
-
-void writeImage(const std::string& path, const cv::Mat& img) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw InputError("cannot write image '" + path + "': " + e.what());
-  }
-  if (!ok)
-    throw InputError("cannot write image '" + path +
-                     "' (is the folder there, and is the extension .png or .jpg?)");
 }
 
 // The degradation flags shared by render and drive; flags override a --degradations file.
@@ -291,7 +280,7 @@ void addRender(CLI::App* world_cmd, CommandContext& ctx) {
       const sim::Renderer renderer(w, d.apply(robot.camera), ro, where);
       cv::Mat img = renderer.render(pose);
       if (d.anyImage()) d.applyToImage(img, o->seed);
-      writeImage(o->out, img);
+      app::writeImageFile(o->out, img);
       ctx.out << "wrote " << o->out << ": " << img.cols << "x" << img.rows << " "
               << toString(robot.camera.model) << " " << robot.camera.fov_deg << " deg from "
               << poseText(pose) << (d.any() ? ", degradations: " + d.describe() : "") << "\n";
@@ -331,7 +320,7 @@ void addView(CLI::App* world_cmd, CommandContext& ctx) {
             o->robot.empty() ? kDefaultInfoRadius : RobotCatalog().load(o->robot).geometry.radius;
         view.drawPose(app::parsePoseFlag(o->pose, "--pose"), r, cv::Scalar(230, 120, 30));
       }
-      writeImage(o->out, view.image());
+      app::writeImageFile(o->out, view.image());
       ctx.out << "wrote " << o->out << ": " << view.image().cols << "x" << view.image().rows
               << " top view of " << w.name();
       if (points) ctx.out << " with " << points << " trajectory points";

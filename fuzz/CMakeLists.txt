@@ -27,7 +27,7 @@ add_link_options(-fsanitize=fuzzer,address,undefined)
 add_compile_definitions(GNM_VERSION="fuzz" GNM_SOURCE_DIR="${GNM_ROOT}")
 
 find_package(yaml-cpp REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -39,9 +39,16 @@ add_library(fuzz_core STATIC ${GNM_ROOT}/core/config_node.cpp ${GNM_ROOT}/core/e
 target_include_directories(fuzz_core PUBLIC ${GNM_ROOT})
 target_link_libraries(fuzz_core PUBLIC yaml-cpp Eigen3::Eigen)
 
+# The robot-file loader takes driver and controller names and keys from their registries, so the
+# drivers (all but ros, which needs roscpp and has its own entry file) and controllers come too.
+file(GLOB robot_parts ${GNM_ROOT}/robots/drivers/*.cpp ${GNM_ROOT}/robots/controllers/*.cpp)
+list(FILTER robot_parts EXCLUDE REGEX "/drivers/ros_robot\\.cpp$")
 add_library(fuzz_robots STATIC ${GNM_ROOT}/robots/robot_config.cpp
-                               ${GNM_ROOT}/robots/teleop/teleop_path.cpp)
-target_link_libraries(fuzz_robots PUBLIC fuzz_core)
+                               ${GNM_ROOT}/robots/teleop/teleop_path.cpp
+                               ${GNM_ROOT}/robots/driver_registry.cpp
+                               ${GNM_ROOT}/robots/sim/sim_driver_entry.cpp ${robot_parts})
+find_package(Threads REQUIRED)
+target_link_libraries(fuzz_robots PUBLIC fuzz_core ${OpenCV_LIBS} spdlog::spdlog Threads::Threads)
 
 add_library(fuzz_policy STATIC ${GNM_ROOT}/policy/model_bundle.cpp
                                ${GNM_ROOT}/policy/image_preprocessor.cpp

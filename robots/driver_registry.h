@@ -29,7 +29,7 @@ using DriverRegistry = Registry<DriverEntry>;
 const DriverRegistry& driverRegistry();
 
 // Each driver registers itself from its own file.
-void registerSimDriver(DriverRegistry& registry);      // robots/sim/sim_robot.cpp
+void registerSimDriver(DriverRegistry& registry);      // robots/sim/sim_driver_entry.cpp
 void registerProcessDriver(DriverRegistry& registry);  // robots/drivers/process_robot.cpp
 void registerTelloDriver(DriverRegistry& registry);    // robots/drivers/tello_robot.cpp
 void registerRosDriver(DriverRegistry& registry);      // robots/drivers/ros_robot.cpp, or

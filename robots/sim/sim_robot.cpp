@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "core/errors.h"
-#include "robots/driver_registry.h"
 
 namespace gnm::sim {
 namespace {
@@ -187,19 +186,3 @@ std::optional<Frame> SimRobot::nextFrame(double timeout_s) {
 }
 
 }  // namespace gnm::sim
-
-namespace gnm {
-
-void registerSimDriver(DriverRegistry& registry) {
-  DriverEntry entry;
-  entry.summary = "the simulator (any robot file drives there with --sim)";
-  entry.keys = {"realtime"};
-  entry.can_stall = false;
-  entry.make = [](const RobotConfig& c) -> std::unique_ptr<Robot> {
-    throw InputError((c.file.empty() ? c.name : c.file) +
-                     ": driver.type: 'sim' needs a world to simulate (give --sim W.ot)");
-  };
-  registry.add("sim", std::move(entry));
-}
-
-}  // namespace gnm
