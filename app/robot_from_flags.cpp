@@ -38,12 +38,16 @@ Pose2 parsePoseFlag(const std::string& text, const std::string& flag) {
   return Pose2(v[0], v[1], v[2]);
 }
 
+void checkRobotFlags(const RobotFlags& flags) {
+  if (flags.world.empty() && !flags.start.empty())
+    throw InputError("--start needs --sim (a real robot starts where it stands)");
+}
+
 OpenedRobot openRobot(const RobotConfig& config, const RobotFlags& flags,
                       std::optional<Pose2> default_start) {
+  checkRobotFlags(flags);
   OpenedRobot opened;
   if (flags.world.empty()) {
-    if (!flags.start.empty())
-      throw InputError("--start needs --sim (a real robot starts where it stands)");
     opened.robot = makeRobot(config, nullptr);
     return opened;
   }

@@ -40,6 +40,9 @@ struct OpenedRobot {
   bool simulated() const { return sim.has_value(); }
 };
 
+// InputError for flags that contradict each other (a start without a world).
+void checkRobotFlags(const RobotFlags& flags);
+
 // The robot, simulated in flags.world at flags.start (else at `default_start`, else the
 // world's first free pose) or else made by its driver. InputError for a start without a world
 // or a world that cannot be read.

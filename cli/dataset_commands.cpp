@@ -1,9 +1,11 @@
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
-#include <unistd.h>
 
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "core/json_writer.h"
 #include "policy/model_learner.h"
 #include "robots/dataset/dataset_collector.h"
@@ -12,8 +14,7 @@
 namespace gnm::cli {
 
 void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
-  auto* dataset = app.add_subcommand("dataset", "Make GNM training data in the simulator");
-  dataset->require_subcommand(1);
+  auto* dataset = addCommandGroup(app, "dataset", "Make GNM training data in the simulator");
 
   auto o = std::make_shared<CollectOptions>();
   auto robots = std::make_shared<std::vector<std::string>>();
@@ -26,25 +27,33 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
       "data_config.yaml). Whole worlds are held out for the test split. Resumable: run it again\n"
       "to finish an interrupted collection.");
   collect->add_option("--worlds", o->world_files, "World files (.ot/.bt) to drive in");
-  collect->add_option("--generate", o->generate, "Also generate this many worlds (cycling the styles)");
-  collect->add_option("--styles", o->styles, "Styles for generated worlds (default: all)")->delimiter(',');
-  collect->add_option("--world-size", o->world_size, "Metres per side of generated worlds (default: the style's)");
+  collect->add_option("--generate", o->generate,
+                      "Also generate this many worlds (cycling the styles)");
+  collect->add_option("--styles", o->styles, "Styles for generated worlds (default: all)")
+      ->delimiter(',');
+  collect->add_option("--world-size", o->world_size,
+                      "Metres per side of generated worlds (default: the style's)");
   collect->add_option("--robots", *robots, "Robot names or files, one dataset each")
       ->required()
       ->delimiter(',');
   collect->add_option("--out", o->out, "Dataset folder")->required();
-  collect->add_option("--trajectories", o->trajectories, "Trajectories per world and robot")->capture_default_str();
+  collect->add_option("--trajectories", o->trajectories, "Trajectories per world and robot")
+      ->capture_default_str();
   collect->add_option("--length", o->route_length, "Metres per trajectory")->capture_default_str();
-  collect->add_option("--exploration", o->exploration_fraction,
-                      "Share of trajectories that wander through several legs (the rest are goal-directed)")
+  collect
+      ->add_option(
+          "--exploration", o->exploration_fraction,
+          "Share of trajectories that wander through several legs (the rest are goal-directed)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  collect->add_option("--steer-noise", o->steer_noise,
-                      "Operator steering wander, up to this fraction of max_w (drifts and "
-                      "corrections for closed-loop training; 0: a perfect tracker)")
+  collect
+      ->add_option("--steer-noise", o->steer_noise,
+                   "Operator steering wander, up to this fraction of max_w (drifts and "
+                   "corrections for closed-loop training; 0: a perfect tracker)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  collect->add_option("--test-fraction", o->test_fraction, "Share of the worlds held out for testing")
+  collect
+      ->add_option("--test-fraction", o->test_fraction, "Share of the worlds held out for testing")
       ->capture_default_str();
   collect->add_option("--max-seconds", o->max_seconds, "Simulated seconds per trajectory at most")
       ->capture_default_str();
@@ -68,8 +77,9 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
                    "shifted (up to 1 m), stopped or slowed off the route, context rendered along "
                    "the motion that led there, then an expert drives back onto the route")
       ->capture_default_str();
-  collect->add_option("--recovery-weight", o->recovery_weight,
-                      "Sampling weight of the <robot>_recovery datasets in data_config.yaml")
+  collect
+      ->add_option("--recovery-weight", o->recovery_weight,
+                   "Sampling weight of the <robot>_recovery datasets in data_config.yaml")
       ->capture_default_str();
   collect
       ->add_option("--recovery-seconds", o->recovery_seconds,
@@ -97,7 +107,8 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
       const auto t0 = std::chrono::steady_clock::now();
       const bool tty = isatty(STDERR_FILENO);
       const CollectSummary s = collector.run([&](const CollectProgress& p) {
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const int width = 30, filled = p.total ? width * p.done / p.total : width;
         std::fprintf(stderr, "%scollect [%s%s] %d/%d trajectories, %lld frames, %.0f s  %s%s",
                      tty ? "\r" : "", std::string(filled, '=').c_str(),
@@ -106,10 +117,12 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
       });
       if (tty) std::fprintf(stderr, "\n");
       for (const auto& name : s.empty_datasets)
-        std::fprintf(stderr, "warning: no usable trajectory for robot '%s' (routes too short for "
+        std::fprintf(stderr,
+                     "warning: no usable trajectory for robot '%s' (routes too short for "
                      "%d frames, or every drive collided); it is left out of data_config.yaml\n",
                      name.c_str(), o->min_frames);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (*json) {
         JsonWriter j;
         j.beginObject().field("out", o->out).field("trajectories", s.trajectories);
@@ -120,26 +133,30 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
         j.endObject();
         j.field("seconds", secs).key("datasets").beginArray();
         for (const auto& d : s.datasets)
-          j.beginObject().field("name", d.name).field("train", d.train).field("test", d.test)
-              .field("frames", d.frames).field("metric_waypoint_spacing", d.metric_waypoint_spacing)
+          j.beginObject()
+              .field("name", d.name)
+              .field("train", d.train)
+              .field("test", d.test)
+              .field("frames", d.frames)
+              .field("metric_waypoint_spacing", d.metric_waypoint_spacing)
               .endObject();
         j.endArray().endObject();
         ctx.out << j.str() << "\n";
       } else {
         ctx.out << "wrote " << o->out << ": " << s.trajectories << " trajectories (" << s.resumed
                 << " from an earlier run, " << s.recovery << " recovery branches, " << s.dropped
-                << " dropped as too short), " << s.frames
-                << " frames in " << std::fixed << std::setprecision(0) << secs << " s\n";
+                << " dropped as too short), " << s.frames << " frames in " << std::fixed
+                << std::setprecision(0) << secs << " s\n";
         if (!s.dropped_because.empty()) {
           ctx.out << "dropped drives ended by:";
           for (const auto& [why, n] : s.dropped_because) ctx.out << " " << why << " " << n << ";";
           ctx.out << "\n";
         }
-        ctx.out << "train worlds " << s.train_worlds.size() << ", test worlds " << s.test_worlds.size()
-                << "\n";
+        ctx.out << "train worlds " << s.train_worlds.size() << ", test worlds "
+                << s.test_worlds.size() << "\n";
         for (const auto& d : s.datasets)
-          ctx.out << "  " << std::left << std::setw(12) << d.name << " train " << d.train << ", test "
-                  << d.test << ", " << d.frames << " frames, " << std::setprecision(3)
+          ctx.out << "  " << std::left << std::setw(12) << d.name << " train " << d.train
+                  << ", test " << d.test << ", " << d.frames << " frames, " << std::setprecision(3)
                   << d.metric_waypoint_spacing << " m per sample\n";
       }
       return s.trajectories > 0 ? 0 : 1;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "app/run_folder.h"
 #include "cli/command_context.h"
 #include "core/errors.h"
 #include "eval/evaluation.h"
@@ -31,15 +32,6 @@ std::vector<std::string> splitCommas(const std::string& s) {
   return out;
 }
 
-std::string defaultOut() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  return std::string("gnm-runs/eval-") + stamp;
-}
-
 int runEval(CommandContext& ctx, const EvalArgs& a) {
   if (!a.compare.empty()) {
     if (!a.suite.empty()) throw InputError("--compare takes two results files and no suite");
@@ -52,7 +44,7 @@ int runEval(CommandContext& ctx, const EvalArgs& a) {
     throw InputError("eval: a suite file (SUITE.yaml) or --compare A.json B.json");
   const eval::Suite suite = eval::Suite::load(a.suite);  // everything checked before anything runs
   eval::EvalOptions o;
-  o.out = a.out.empty() ? defaultOut() : a.out;
+  o.out = a.out.empty() ? app::newRunFolderName("eval") : a.out;
   o.filters = splitCommas(a.filters);
   if (fs::exists(o.out) && !fs::is_directory(o.out))
     throw InputError("--out " + o.out.string() + ": exists and is not a folder");

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "gnm: deploy a General Navigation Model on any robot.\n"
       "Record a topological map by teleoperation, prune and link it with the model's temporal\n"
-      "distances, plan with Dijkstra, and drive a robot (or the built-in simulator) to a goal image."};
+      "distances, plan with Dijkstra, and drive a robot (or the built-in simulator) to a goal "
+      "image."};
   app.set_version_flag("--version", std::string("gnm ") + GNM_VERSION);
   app.require_subcommand(1);
   bool verbose = false;
@@ -53,8 +54,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
-  gnm::setupLogging(quiet ? gnm::Verbosity::kQuiet
-                          : verbose ? gnm::Verbosity::kVerbose : gnm::Verbosity::kNormal);
+  gnm::setupLogging(quiet     ? gnm::Verbosity::kQuiet
+                    : verbose ? gnm::Verbosity::kVerbose
+                              : gnm::Verbosity::kNormal);
   if (!ctx.run) return 0;
   try {
     return ctx.run();

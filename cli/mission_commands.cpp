@@ -7,7 +7,9 @@
 #include <iomanip>
 
 #include "app/interrupt_scope.h"
+#include "app/run_folder.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "core/text.h"
@@ -100,17 +102,6 @@ LoadedMission loadMission(const std::string& path, bool realtime = false) {
   return l;
 }
 
-std::string defaultMissionLog() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  std::string base = std::string("gnm-runs/mission-") + stamp, dir = base;
-  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
-  return dir;
-}
-
 void describeSteps(std::ostream& out, const std::vector<MissionStep>& steps, int indent) {
   for (const auto& s : steps) {
     out << std::string(indent, ' ') << s.label << ": ";
@@ -138,7 +129,7 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
   Robot& robot = *robot_ptr;
   const std::string log_dir = !log_arg.empty() ? log_arg
                               : !m.log.empty() ? m.log
-                                               : defaultMissionLog();
+                                               : app::newRunFolderName("mission");
   if (fs::exists(log_dir) && !(fs::is_directory(log_dir) && fs::is_empty(log_dir)))
     throw InputError(log_dir + ": the mission log folder already exists and is not empty");
   fs::create_directories(log_dir);
@@ -233,8 +224,7 @@ int pathErrorsAreBadInput(F&& run) {
 }  // namespace
 
 void registerMissionCommands(CLI::App& app, CommandContext& ctx) {
-  auto* mission = app.add_subcommand("mission", "Check and run mission files (YAML)");
-  mission->require_subcommand(1);
+  auto* mission = addCommandGroup(app, "mission", "Check and run mission files (YAML)");
   {
     auto* cmd = mission->add_subcommand(
         "check", "Validate a mission completely (files, keys, goals in the map) without moving");

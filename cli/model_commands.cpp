@@ -11,6 +11,7 @@
 
 #include "app/image_file.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "eval/policy_probe.h"
@@ -23,7 +24,8 @@ namespace {
 
 cv::Mat readImage(const std::string& path) {
   cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(path + ": cannot read as an image (missing file or not PNG/JPEG)");
+  if (img.empty())
+    throw InputError(path + ": cannot read as an image (missing file or not PNG/JPEG)");
   if (img.depth() != CV_8U) throw InputError(path + ": expected an 8-bit image");
   if (img.channels() != 3 && img.channels() != 1 && img.channels() != 4)
     throw InputError(path + ": has " + std::to_string(img.channels()) +
@@ -67,7 +69,8 @@ cv::Mat randomImage(std::mt19937& rng, int w, int h) {
 bool projectGround(const CameraConfig& cam, int width, int height, double x, double y,
                    cv::Point2f& px) {
   const double cx = x - cam.offset.x(), cy = y - cam.offset.y();
-  const double yaw = cam.yaw_deg * std::numbers::pi / 180, pitch = cam.pitch_deg * std::numbers::pi / 180;
+  const double yaw = cam.yaw_deg * std::numbers::pi / 180,
+               pitch = cam.pitch_deg * std::numbers::pi / 180;
   // camera frame: forward f, left l, up u
   const double f0 = std::cos(yaw) * cx + std::sin(yaw) * cy;
   const double l = -std::sin(yaw) * cx + std::cos(yaw) * cy;
@@ -85,7 +88,8 @@ bool projectGround(const CameraConfig& cam, int width, int height, double x, dou
     if (theta > fov / 2) return false;
     const double focal = (width / 2.0) / (fov / 2);
     const double rho = focal * theta;
-    px = cv::Point2f(width / 2.0 - (r > 0 ? rho * l / r : 0), height / 2.0 - (r > 0 ? rho * u / r : 0));
+    px = cv::Point2f(width / 2.0 - (r > 0 ? rho * l / r : 0),
+                     height / 2.0 - (r > 0 ? rho * u / r : 0));
   }
   return px.x >= 0 && px.y >= 0 && px.x < width && px.y < height;
 }
@@ -94,9 +98,12 @@ void drawPrediction(const cv::Mat& frame, const GnmPrediction& p, const RobotCon
                     const std::string& path) {
   constexpr int kScale = 4;  // draw on an enlarged copy so lines and text are legible
   cv::Mat bgr;
-  if (frame.channels() == 1) cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
-  else if (frame.channels() == 4) cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
-  else bgr = frame.clone();
+  if (frame.channels() == 1)
+    cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
+  else if (frame.channels() == 4)
+    cv::cvtColor(frame, bgr, cv::COLOR_BGRA2BGR);
+  else
+    bgr = frame.clone();
   cv::Mat canvas;
   cv::resize(bgr, canvas, bgr.size() * kScale, 0, 0, cv::INTER_NEAREST);
   if (robot) {
@@ -122,7 +129,8 @@ void drawPrediction(const cv::Mat& frame, const GnmPrediction& p, const RobotCon
   canvas(box) *= 0.3;
   cv::rectangle(canvas, box, {255, 255, 255}, 1);
   double extent = 1.0;
-  for (const auto& w : p.waypoints) extent = std::max({extent, std::abs(double(w.x)), 2 * std::abs(double(w.y))});
+  for (const auto& w : p.waypoints)
+    extent = std::max({extent, std::abs(double(w.x)), 2 * std::abs(double(w.y))});
   const double s = (inset - 16) / extent;
   const cv::Point2f origin(box.x + inset / 2.0f, box.y + inset - 8.0f);
   cv::Point2f last = origin;
@@ -147,7 +155,8 @@ struct ModelOptions {
 };
 
 void addModelArg(CLI::App* cmd, ModelOptions& o) {
-  cmd->add_option("model", o.model, "Model bundle: NAME.yaml (with NAME.onnx beside it)")->required();
+  cmd->add_option("model", o.model, "Model bundle: NAME.yaml (with NAME.onnx beside it)")
+      ->required();
   cmd->add_option("--threads", o.threads, "OpenCV worker threads")->capture_default_str();
 }
 
@@ -194,7 +203,7 @@ void addProbe(CLI::App* model, CommandContext& ctx) {
       "Perturb a simulated robot off a route (heading, lateral, stopped) and score whether the "
       "model's waypoints turn toward a goal ahead, against continuing the context's motion");
   addModelArg(c, o->m);
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--robot", o->robot, "Robot name or YAML file (its camera, size and speed)")
       ->required();
   c->add_option("--headings", o->headings, "Heading offsets in degrees, each left and right")
@@ -212,7 +221,7 @@ void addProbe(CLI::App* model, CommandContext& ctx) {
                 "Predicted waypoint whose direction is scored (0-based; default the robot's "
                 "controller.waypoint_index)");
   c->add_option("--seed", o->seed, "Seed for the routes and places")->capture_default_str();
-  c->add_flag("--json", o->json, "Print JSON");
+  addJsonFlag(c, o->json);
   c->callback([&ctx, o] {
     ctx.run = [&ctx, o] {
       eval::PolicyProbeOptions po;
@@ -248,19 +257,19 @@ void addProbe(CLI::App* model, CommandContext& ctx) {
   });
 }
 
-
 }  // namespace
 
 void registerModelCommands(CLI::App& app, CommandContext& ctx) {
-  auto* model = app.add_subcommand("model", "Inspect, check, benchmark and query GNM model bundles");
-  model->require_subcommand(1);
+  auto* model =
+      addCommandGroup(app, "model", "Inspect, check, benchmark and query GNM model bundles");
 
   // gnm model info
   auto info_opts = std::make_shared<ModelOptions>();
   auto info_json = std::make_shared<bool>(false);
-  auto* info = model->add_subcommand("info", "Architecture, inputs, outputs, parameters, training card");
+  auto* info =
+      model->add_subcommand("info", "Architecture, inputs, outputs, parameters, training card");
   addModelArg(info, *info_opts);
-  info->add_flag("--json", *info_json, "Print JSON");
+  addJsonFlag(info, *info_json);
   info->callback([&ctx, info_opts, info_json] {
     ctx.run = [&ctx, info_opts, info_json] {
       const ModelBundle b = ModelBundle::load(info_opts->model);
@@ -302,14 +311,16 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
               << b.len_traj_pred * b.action_dims << "]\n";
       if (b.metric_waypoint_spacing > 0)
         ctx.out << "trained at    " << b.metric_waypoint_spacing << " m per waypoint unit\n";
-      for (const auto& [k, v] : b.card) ctx.out << "  " << std::left << std::setw(22) << k << v << "\n";
+      for (const auto& [k, v] : b.card)
+        ctx.out << "  " << std::left << std::setw(22) << k << v << "\n";
       return 0;
     };
   });
 
   // gnm model check
   auto check_opts = std::make_shared<ModelOptions>();
-  auto* check = model->add_subcommand("check", "Load, run a dummy batch, check shapes and finite outputs");
+  auto* check =
+      model->add_subcommand("check", "Load, run a dummy batch, check shapes and finite outputs");
   addModelArg(check, *check_opts);
   check->callback([&ctx, check_opts] {
     ctx.run = [&ctx, check_opts] {
@@ -322,7 +333,8 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
       const auto preds = m->predict(context, goals);
       const auto emb = m->embedding(context);
       bool ok = preds.size() == goals.size() && emb.size() == size_t(m->bundle().obs_encoding_size);
-      for (const auto& p : preds) ok = ok && p.waypoints.size() == size_t(m->bundle().len_traj_pred);
+      for (const auto& p : preds)
+        ok = ok && p.waypoints.size() == size_t(m->bundle().len_traj_pred);
       ctx.out << (ok ? "ok" : "FAILED") << ": " << m->bundle().yaml_path << " loads; a batch of "
               << goals.size() << " goals at " << pp.width << "x" << pp.height << " gives "
               << preds.size() << " finite distances and " << m->bundle().len_traj_pred
@@ -336,13 +348,15 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
   auto bench_batches = std::make_shared<std::string>("1,20");
   auto bench_iters = std::make_shared<int>(20);
   auto bench_json = std::make_shared<bool>(false);
-  auto* bench = model->add_subcommand("bench", "Latency table of the runtime at the given batch sizes");
+  auto* bench =
+      model->add_subcommand("bench", "Latency table of the runtime at the given batch sizes");
   addModelArg(bench, *bench_opts);
-  bench->add_option("--batch", *bench_batches, "Comma-separated goal batch sizes")->capture_default_str();
+  bench->add_option("--batch", *bench_batches, "Comma-separated goal batch sizes")
+      ->capture_default_str();
   bench->add_option("--iters", *bench_iters, "Timed repetitions per batch size")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  bench->add_flag("--json", *bench_json, "Print JSON");
+  addJsonFlag(bench, *bench_json);
   bench->callback([&ctx, bench_opts, bench_batches, bench_iters, bench_json] {
     ctx.run = [&ctx, bench_opts, bench_batches, bench_iters, bench_json] {
       const std::vector<int> batches = parseBatches(*bench_batches);
@@ -356,9 +370,10 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
       j.beginObject().field("model", m->bundle().yaml_path).field("threads", bench_opts->threads);
       j.key("rows").beginArray();
       if (!*bench_json)
-        ctx.out << "batch  mean_ms  p50_ms  p90_ms  per_goal_ms   (obs encoder once + goal pass per "
-                   "goal, preprocessing included, "
-                << bench_opts->threads << " threads)\n";
+        ctx.out
+            << "batch  mean_ms  p50_ms  p90_ms  per_goal_ms   (obs encoder once + goal pass per "
+               "goal, preprocessing included, "
+            << bench_opts->threads << " threads)\n";
       for (int b : batches) {
         std::vector<cv::Mat> g(goals.begin(), goals.begin() + b);
         m->predict(context, g);  // warm-up: allocates the layers for this batch size
@@ -366,7 +381,9 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
         for (int i = 0; i < *bench_iters; ++i) {
           const auto t0 = std::chrono::steady_clock::now();
           m->predict(context, g);
-          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          ms.push_back(
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count());
         }
         std::sort(ms.begin(), ms.end());
         double mean = 0;
@@ -376,11 +393,14 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
         j.field("p90_ms", p90).endObject();
         if (!*bench_json)
           ctx.out << std::setw(5) << b << std::fixed << std::setprecision(2) << std::setw(9) << mean
-                  << std::setw(8) << p50 << std::setw(8) << p90 << std::setw(13) << mean / b << "\n";
+                  << std::setw(8) << p50 << std::setw(8) << p90 << std::setw(13) << mean / b
+                  << "\n";
       }
       j.endArray().field("peak_rss_mb", peakRssKb() / 1024.0).endObject();
-      if (*bench_json) ctx.out << j.str() << "\n";
-      else ctx.out << "peak memory (VmHWM): " << peakRssKb() / 1024.0 << " MB\n";
+      if (*bench_json)
+        ctx.out << j.str() << "\n";
+      else
+        ctx.out << "peak memory (VmHWM): " << peakRssKb() / 1024.0 << " MB\n";
       return 0;
     };
   });
@@ -395,13 +415,14 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
   auto* predict = model->add_subcommand(
       "predict", "Distance and waypoints for images on disk, with a picture of the waypoints");
   addModelArg(predict, *pred_opts);
-  predict->add_option("--context", *pred_context,
-                      "Context images, oldest first, the current frame last (context_size + 1)")
+  predict
+      ->add_option("--context", *pred_context,
+                   "Context images, oldest first, the current frame last (context_size + 1)")
       ->required();
   predict->add_option("--goal", *pred_goal, "Goal image")->required();
   predict->add_option("--robot", *pred_robot, "Robot name or file: also print metres and rad");
   predict->add_option("--out", *pred_out, "PNG with the waypoints drawn over the current frame");
-  predict->add_flag("--json", *pred_json, "Print JSON");
+  addJsonFlag(predict, *pred_json);
   predict->callback([&ctx, pred_opts, pred_context, pred_goal, pred_robot, pred_out, pred_json] {
     ctx.run = [&ctx, pred_opts, pred_context, pred_goal, pred_robot, pred_out, pred_json] {
       std::vector<cv::Mat> context;
@@ -418,7 +439,10 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
       const double unit = robot ? robot->metresPerWaypointUnit() : 0.0;
       if (*pred_json) {
         JsonWriter j;
-        j.beginObject().field("distance", static_cast<double>(p.distance)).key("waypoints").beginArray();
+        j.beginObject()
+            .field("distance", static_cast<double>(p.distance))
+            .key("waypoints")
+            .beginArray();
         for (const auto& w : p.waypoints) {
           j.beginObject().field("x", double(w.x)).field("y", double(w.y));
           j.field("cos", double(w.cos_yaw)).field("sin", double(w.sin_yaw));
@@ -429,11 +453,12 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
         ctx.out << j.str() << "\n";
       } else {
         ctx.out << std::fixed << std::setprecision(3) << "distance " << p.distance << " steps\n";
-        ctx.out << "waypoint        x        y   yaw_deg" << (robot ? "     x_m      y_m" : "") << "\n";
+        ctx.out << "waypoint        x        y   yaw_deg" << (robot ? "     x_m      y_m" : "")
+                << "\n";
         for (size_t i = 0; i < p.waypoints.size(); ++i) {
           const auto& w = p.waypoints[i];
-          ctx.out << std::setw(8) << i << std::setw(9) << w.x << std::setw(9) << w.y << std::setw(10)
-                  << std::atan2(w.sin_yaw, w.cos_yaw) * 180 / std::numbers::pi;
+          ctx.out << std::setw(8) << i << std::setw(9) << w.x << std::setw(9) << w.y
+                  << std::setw(10) << std::atan2(w.sin_yaw, w.cos_yaw) * 180 / std::numbers::pi;
           if (robot) ctx.out << std::setw(9) << w.x * unit << std::setw(9) << w.y * unit;
           ctx.out << "\n";
         }
@@ -441,7 +466,8 @@ void registerModelCommands(CLI::App& app, CommandContext& ctx) {
           ctx.out << "(metres = units x max_v / frame_rate = units x " << unit << " for "
                   << robot->name << ")\n";
       }
-      if (!pred_out->empty()) drawPrediction(context.back(), p, robot ? &*robot : nullptr, *pred_out);
+      if (!pred_out->empty())
+        drawPrediction(context.back(), p, robot ? &*robot : nullptr, *pred_out);
       return 0;
     };
   });

@@ -13,7 +13,9 @@
 
 #include "app/interrupt_scope.h"
 #include "app/robot_from_flags.h"
+#include "app/run_folder.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "cli/demo_mission.h"
 #include "cli/self_process.h"
 #include "core/errors.h"
@@ -35,27 +37,14 @@ namespace gnm::cli {
 namespace {
 namespace fs = std::filesystem;
 
-// A new folder name for a run log: gnm-runs/navigate-20240501-120000[-N].
-std::string defaultLogDir(const std::string& what) {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-  std::string base = "gnm-runs/" + what + "-" + stamp;
-  std::string dir = base;
-  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
-  return dir;
-}
-
 struct NavigateArgs {
-  std::string map, robot, node, name, image, world, start, model, log, navigator;
+  RobotOptions drive;
+  std::string map, node, name, image, model, log, navigator;
   double time_limit = 300;
   // Unset: the navigator file's (or NavigatorOptions' defaults).
   std::optional<double> close_threshold, goal_threshold, taught_weight;
   int lost_steps = 8;
-  bool json = false, log_frames = false, realtime = false, allow_collisions = false;
-  std::uint64_t seed = 1;
+  bool json = false, log_frames = false, allow_collisions = false;
 };
 
 // Prints the live status on stderr: one rewritten line on a terminal, else a line every few
@@ -114,15 +103,16 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   if (o.lost_steps < 1) throw InputError("--lost-steps: expected a number >= 1");
   if (!(o.taught_weight.value_or(0) >= 0 && o.taught_weight.value_or(0) <= 1))
     throw InputError("--taught-weight: expected a share in [0, 1]");
-  if (o.world.empty() && !o.start.empty())
-    throw InputError("--start needs --sim (a real robot starts where it stands)");
+  const RobotOptions& d = o.drive;
+  const app::RobotFlags flags{d.world, d.start, d.seed, d.realtime};
+  app::checkRobotFlags(flags);  // before the map and the model load
   GoalSpec goal;
   goal.kind = !o.node.empty()   ? GoalSpec::Kind::kNode
               : !o.name.empty() ? GoalSpec::Kind::kName
                                 : GoalSpec::Kind::kImage;
   goal.value = !o.node.empty() ? o.node : !o.name.empty() ? o.name : o.image;
 
-  const RobotConfig robot = RobotCatalog().load(o.robot);
+  const RobotConfig robot = RobotCatalog().load(d.robot);
   NavigatorOptions nopt =
       o.navigator.empty() ? NavigatorOptions{} : loadNavigatorOptions(o.navigator);
   if (o.close_threshold) nopt.close_threshold = *o.close_threshold;
@@ -131,7 +121,7 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   NavigatorSetup setup(o.map, o.model, robot, nopt);
   setup.checkGoal(goal);
 
-  app::OpenedRobot opened = app::openRobot(robot, {o.world, o.start, o.seed, o.realtime});
+  app::OpenedRobot opened = app::openRobot(robot, flags);
   Robot& r = *opened.robot;
   const ResolvedGoal rg = setup.setGoal(goal);
 
@@ -146,10 +136,10 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   meta.frame_rate = robot.frame_rate;
   meta.frames = o.log_frames;
   if (opened.simulated()) {
-    meta.world = fs::absolute(o.world).string();
+    meta.world = fs::absolute(d.world).string();
     meta.sim_start = opened.sim->start;
   }
-  const std::string log_dir = o.log.empty() ? defaultLogDir("navigate") : o.log;
+  const std::string log_dir = o.log.empty() ? app::newRunFolderName("navigate") : o.log;
   RunLog log(log_dir, meta);
 
   NavigationRunOptions ro;
@@ -217,7 +207,7 @@ int demo(CommandContext& ctx, const DemoArgs& a) {
     throw InputError(model_path +
                      ": no model there; the shipped model (examples/models/gnm_sim.yaml) "
                      "has not landed yet: train one (scripts/train.py) or give --model M.yaml");
-  const fs::path out = a.out.empty() ? fs::path(defaultLogDir("demo")) : fs::path(a.out);
+  const fs::path out = a.out.empty() ? fs::path(app::newRunFolderName("demo")) : fs::path(a.out);
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))
     throw InputError(out.string() + ": exists and is not empty; give a new --out DIR");
   fs::create_directories(out);
@@ -309,25 +299,20 @@ int demo(CommandContext& ctx, const DemoArgs& a) {
 }  // namespace
 
 void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
-  auto* nav = app.add_subcommand("navigate", "Drive a robot over a recorded map to a goal");
-  nav->require_subcommand(1);
+  auto* nav = addCommandGroup(app, "navigate", "Drive a robot over a recorded map to a goal");
   auto o = std::make_shared<NavigateArgs>();
   auto* cmd = nav->add_subcommand(
       "goal",
       "Navigate to a goal node, name or image; exit 0 when reached, 1 when not (Ctrl-C stops "
       "the robot, writes the log, exits)");
   cmd->add_option("--map", o->map, "The map directory")->required();
-  cmd->add_option("--robot", o->robot, "Robot name or YAML file")->required();
+  addRobotOptions(cmd, o->drive);
   auto* node = cmd->add_option("--node", o->node, "Goal: a node id");
   auto* name = cmd->add_option("--name", o->name, "Goal: a node name");
   auto* image = cmd->add_option("--image", o->image, "Goal: an image (localised in the map)");
   node->excludes(name)->excludes(image);
   name->excludes(image);
-  cmd->add_option("--model", o->model, "Model bundle (NAME.yaml)")->required();
-  cmd->add_option("--sim", o->world, "Drive the simulator in this world (.ot or .bt)");
-  cmd->add_option("--start", o->start, "Simulator start pose x,y,yaw (default: a free pose)");
-  cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
-  cmd->add_flag("--realtime", o->realtime, "Pace the simulator to the wall clock");
+  addModelOption(cmd, o->model)->required();
   cmd->add_option("--time-limit", o->time_limit, "Seconds of robot time before giving up (0: none)")
       ->capture_default_str();
   cmd->add_option("--navigator", o->navigator,
@@ -344,7 +329,7 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
       ->capture_default_str();
   cmd->add_flag("--allow-collisions", o->allow_collisions,
                 "Keep going after a collision event (default: stop the run)");
-  cmd->add_flag("--json", o->json, "JSON events on stdout, one a line, then the result");
+  addJsonFlag(cmd, o->json, "JSON events on stdout, one a line, then the result");
   cmd->add_option("--log", o->log,
                   "Run log directory (new or empty; default gnm-runs/navigate-TIME)");
   cmd->add_flag("--log-frames", o->log_frames, "Also save every camera frame into the log");
@@ -381,7 +366,7 @@ void registerNavigateCommands(CLI::App& app, CommandContext& ctx) {
     ctx.run = [&ctx, d, seed, limit] {
       if (!d->mission) return demo(ctx, *d);
       DemoMissionArgs m;
-      m.out = d->out.empty() ? defaultLogDir("demo-mission") : d->out;
+      m.out = d->out.empty() ? app::newRunFolderName("demo-mission") : d->out;
       m.model = d->model.empty() ? shippedModel() : d->model;
       if (seed->count()) m.seed = d->seed;
       if (limit->count()) m.time_limit = d->time_limit;

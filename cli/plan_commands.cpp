@@ -2,6 +2,7 @@
 #include <iomanip>
 
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "cli/plan_image.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -45,7 +46,7 @@ void registerPlanCommands(CLI::App& app, CommandContext& ctx) {
                   "With --to-image: the model bundle (default: the one that scored the map)");
   cmd->add_option("--robot", image->robot,
                   "With --to-image: the robot's camera (default: the robot that recorded the map)");
-  cmd->add_flag("--json", *json, "Print JSON");
+  addJsonFlag(cmd, *json);
   cmd->callback([&ctx, dir, from, to, json, image] {
     ctx.run = [&ctx, dir, from, to, json, image] {
       if (!image->image.empty()) {

@@ -5,6 +5,7 @@
 
 #include "app/interrupt_scope.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "robots/robot_catalog.h"
@@ -212,12 +213,11 @@ void printCheck(std::ostream& out, const RobotConfig& r, const CheckReport& rep)
 }  // namespace
 
 void registerRobotsCommands(CLI::App& app, CommandContext& ctx) {
-  auto* robots = app.add_subcommand("robots", "List and inspect robot configurations");
-  robots->require_subcommand(1);
+  auto* robots = addCommandGroup(app, "robots", "List and inspect robot configurations");
 
   auto* list = robots->add_subcommand("list", "List the robot configurations that can be named");
   auto json_list = std::make_shared<bool>(false);
-  list->add_flag("--json", *json_list, "Print JSON");
+  addJsonFlag(list, *json_list);
   list->callback([&ctx, json_list] {
     ctx.run = [&ctx, json_list] {
       RobotCatalog catalog;
@@ -251,7 +251,7 @@ void registerRobotsCommands(CLI::App& app, CommandContext& ctx) {
   auto json_show = std::make_shared<bool>(false);
   show->add_option("robot", *target, "A robot name (see `gnm robots list`) or a YAML file")
       ->required();
-  show->add_flag("--json", *json_show, "Print JSON");
+  addJsonFlag(show, *json_show);
   show->callback([&ctx, target, json_show] {
     ctx.run = [&ctx, target, json_show] {
       const RobotConfig r = RobotCatalog().load(*target);
@@ -277,7 +277,7 @@ void registerRobotsCommands(CLI::App& app, CommandContext& ctx) {
   check->add_option("--frames", *check_frames, "Frames to read")
       ->default_val(20)
       ->check(CLI::Range(1, 100000));
-  check->add_flag("--json", *json_check, "Print JSON");
+  addJsonFlag(check, *json_check);
   check->callback([&ctx, check_target, check_frames, json_check] {
     ctx.run = [&ctx, check_target, check_frames, json_check] {
       const RobotConfig r = RobotCatalog().load(*check_target);

@@ -8,6 +8,7 @@
 
 #include "app/image_file.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "cli/run_paths.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -147,8 +148,7 @@ int printStep(std::ostream& out, const RunLogData& d, double t, bool json) {
 }  // namespace
 
 void registerRunCommands(CLI::App& app, CommandContext& ctx) {
-  auto* run = app.add_subcommand("run", "Inspect navigation run logs (gnm navigate --log DIR)");
-  run->require_subcommand(1);
+  auto* run = addCommandGroup(app, "run", "Inspect navigation run logs (gnm navigate --log DIR)");
   {
     auto* cmd = run->add_subcommand(
         "show", "Draw a run: over the world's top view when simulated, else its odometry");
@@ -181,7 +181,7 @@ void registerRunCommands(CLI::App& app, CommandContext& ctx) {
     auto json = std::make_shared<bool>(false);
     auto at = std::make_shared<double>(-1);
     cmd->add_option("log", *dir, "The run log directory")->required();
-    cmd->add_flag("--json", *json, "Print JSON");
+    addJsonFlag(cmd, *json);
     cmd->add_option("--at", *at,
                     "Seconds into the run: print the step nearest then, with what each "
                     "navigator stage decided")

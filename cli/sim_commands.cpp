@@ -17,6 +17,7 @@
 #include "app/robot_from_flags.h"
 #include "app/teleop_drive.h"
 #include "cli/command_context.h"
+#include "cli/command_options.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "robots/robot_catalog.h"
@@ -150,7 +151,7 @@ void addGenerate(CLI::App* world_cmd, CommandContext& ctx) {
   c->add_option("--resolution", o->resolution, "Voxel size in metres (default 0.05)");
   c->add_option("--out", o->out, "Output world file (.ot keeps colours; .bt occupancy only)")
       ->required();
-  c->add_flag("--json", o->json, "Print JSON");
+  addJsonFlag(c, o->json);
   c->callback([&ctx, o] {
     ctx.run = [&ctx, o] {
       sim::GeneratorOptions g;
@@ -205,10 +206,10 @@ void addInfo(CLI::App* world_cmd, CommandContext& ctx) {
   auto o = std::make_shared<Opts>();
   auto* c = world_cmd->add_subcommand(
       "info", "Bounds, resolution, voxel count and a free start pose of a world");
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--robot", o->robot,
                 "Robot whose radius and height the free start pose is for (default: a 0.3 m disc)");
-  c->add_flag("--json", o->json, "Print JSON");
+  addJsonFlag(c, o->json);
   c->callback([&ctx, o] {
     ctx.run = [&ctx, o] {
       const World w = World::load(o->world);
@@ -256,7 +257,7 @@ void addRender(CLI::App* world_cmd, CommandContext& ctx) {
   };
   auto o = std::make_shared<Opts>();
   auto* c = world_cmd->add_subcommand("render", "The robot's camera image at a pose, as a PNG");
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--robot", o->robot, "Robot name or YAML file (its camera is rendered)")
       ->required();
   c->add_option("--pose", o->pose, "Base pose x,y,yaw (metres, radians) in the world")->required();
@@ -297,7 +298,7 @@ void addView(CLI::App* world_cmd, CommandContext& ctx) {
   auto o = std::make_shared<Opts>();
   auto* c = world_cmd->add_subcommand(
       "view", "A top-down picture of a world (a floor plan), optionally with a trajectory");
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--trajectory", o->trajectory,
                 "A teleop path (.yaml) or a .csv with x,y columns to draw");
   c->add_option("--pose", o->pose, "A base pose x,y,yaw to mark");
@@ -342,7 +343,7 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
   auto* c = world_cmd->add_subcommand(
       "route",
       "A collision-free, smooth route for a robot (OMPL RRT*), written as a scripted-teleop path");
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--robot", o->robot, "Robot name or YAML file (its radius and height)")->required();
   auto* from = c->add_option("--from", o->from, "Start x,y (metres)");
   auto* to = c->add_option("--to", o->to, "Goal x,y (metres)");
@@ -360,7 +361,7 @@ void addRoute(CLI::App* world_cmd, CommandContext& ctx) {
   c->add_option("--speed", o->speed,
                 "Driving speed written into the path (m/s; default the robot's max_v)");
   c->add_option("--out", o->out, "Output path file (.yaml)")->required();
-  c->add_flag("--json", o->json, "Print JSON");
+  addJsonFlag(c, o->json);
   c->callback([&ctx, o] {
     ctx.run = [&ctx, o] {
       const RobotConfig robot = RobotCatalog().load(o->robot);
@@ -418,7 +419,7 @@ void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
   auto o = std::make_shared<Opts>();
   auto* c = sim_cmd->add_subcommand(
       "drive", "Drive a simulated robot by keyboard, joystick or a scripted path");
-  c->add_option("--world", o->world, "World file (.ot or .bt)")->required();
+  addWorldOption(c, o->world);
   c->add_option("--robot", o->robot, "Robot name or YAML file")->required();
   c->add_option("--start", o->start,
                 "Start pose x,y,yaw (default: the path's start, else the world's free start)");
@@ -526,8 +527,7 @@ void addDrive(CLI::App* sim_cmd, CommandContext& ctx) {
 }  // namespace
 
 void registerSimCommands(CLI::App& app, CommandContext& ctx) {
-  auto* sim = app.add_subcommand("sim", "The simulator: worlds, rendering, routes, driving");
-  sim->require_subcommand(1);
+  auto* sim = addCommandGroup(app, "sim", "The simulator: worlds, rendering, routes, driving");
   auto* world =
       sim->add_subcommand("world", "Generate, inspect, render and plan in simulator worlds");
   world->require_subcommand(1);
