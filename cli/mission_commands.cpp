@@ -8,6 +8,7 @@
 
 #include "app/interrupt_scope.h"
 #include "app/run_folder.h"
+#include "app/run_status.h"
 #include "cli/command_context.h"
 #include "cli/command_options.h"
 #include "core/errors.h"
@@ -17,7 +18,6 @@
 #include "policy/mission.h"
 #include "policy/mission_runner.h"
 #include "policy/navigator_setup.h"
-#include "policy/navigator_status.h"
 #include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
@@ -144,13 +144,13 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
   bool drawn = false;
   ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) {
     if (tty) {
-      std::fprintf(stderr, "\r\x1b[K%s", statusLine(s, 0).c_str());
+      std::fprintf(stderr, "\r\x1b[K%s", app::statusLine(s, 0).c_str());
       drawn = true;
     }
   };
   ro.on_event = [&](const RunLogEvent& e) {
     if (json) {
-      ctx.out << eventJsonLine(e) << "\n" << std::flush;
+      ctx.out << app::eventJsonLine(e) << "\n" << std::flush;
     } else if (e.kind != "plan" && e.kind != "start") {
       if (drawn) std::fprintf(stderr, "\r\x1b[K");
       drawn = false;
@@ -158,15 +158,7 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
     }
   };
   auto make_log = [&](const std::string& name, const GoalSpec& goal, const ResolvedGoal& resolved) {
-    RunLogMeta meta;
-    meta.robot = l.robot.name;
-    meta.robot_file = l.robot.file;
-    meta.map = m.map;
-    meta.model = m.model;
-    meta.goal_kind = GoalSpec::kindName(goal.kind);
-    meta.goal_value = goal.value;
-    meta.goal_node = resolved.node;
-    meta.frame_rate = l.robot.frame_rate;
+    RunLogMeta meta = app::navigationLogMeta(l.robot, m.map, m.model, goal, resolved.node);
     if (simulated) meta.world = m.world;
     if (!json) std::fprintf(stderr, "%s: %s\n", name.c_str(), resolved.describe.c_str());
     return std::make_unique<RunLog>(fs::path(log_dir) / name, meta);

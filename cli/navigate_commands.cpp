@@ -14,6 +14,7 @@
 #include "app/interrupt_scope.h"
 #include "app/robot_from_flags.h"
 #include "app/run_folder.h"
+#include "app/run_status.h"
 #include "cli/command_context.h"
 #include "cli/command_options.h"
 #include "cli/demo_mission.h"
@@ -24,7 +25,6 @@
 #include "policy/navigator_config.h"
 #include "policy/navigator_run.h"
 #include "policy/navigator_setup.h"
-#include "policy/navigator_status.h"
 #include "policy/run_log.h"
 #include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
@@ -62,7 +62,7 @@ class RunPrinter {
     }
     have_last_ = true;
     last_ = now;
-    const std::string line = statusLine(s, rate_);
+    const std::string line = app::statusLine(s, rate_);
     if (tty_) {
       std::fprintf(stderr, "\r\x1b[K%s", line.c_str());
       drawn_ = true;
@@ -73,7 +73,7 @@ class RunPrinter {
   }
   void event(const RunLogEvent& e) {
     if (json_) {
-      ctx_.out << eventJsonLine(e) << "\n" << std::flush;
+      ctx_.out << app::eventJsonLine(e) << "\n" << std::flush;
       return;
     }
     if (e.kind == "plan") return;
@@ -125,15 +125,8 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   Robot& r = *opened.robot;
   const ResolvedGoal rg = setup.setGoal(goal);
 
-  RunLogMeta meta;
-  meta.robot = robot.name;
-  meta.robot_file = robot.file;
-  meta.map = fs::absolute(o.map).string();
-  meta.model = fs::absolute(o.model).string();
-  meta.goal_kind = GoalSpec::kindName(goal.kind);
-  meta.goal_value = goal.value;
-  meta.goal_node = rg.node;
-  meta.frame_rate = robot.frame_rate;
+  RunLogMeta meta = app::navigationLogMeta(robot, fs::absolute(o.map).string(),
+                                           fs::absolute(o.model).string(), goal, rg.node);
   meta.frames = o.log_frames;
   if (opened.simulated()) {
     meta.world = fs::absolute(d.world).string();
@@ -173,7 +166,7 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   log.finish(toString(result.outcome), result.reason, result.duration);
   printer.clear();
   if (o.json) {
-    ctx.out << resultJsonLine(result, rg.describe, log_dir) << "\n";
+    ctx.out << app::resultJsonLine(result, rg.describe, log_dir) << "\n";
   } else {
     ctx.out << (result.reached() ? "reached " : "did not reach ") << rg.describe << ": "
             << toString(result.outcome) << " (" << result.reason << ") after " << std::fixed

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/map_building.h"
+#include "app/run_status.h"
 #include "app/teleop_drive.h"
 #include "core/errors.h"
 #include "mapping/linker.h"
@@ -198,15 +199,8 @@ EpisodeResult runEpisode(const EpisodeSpec& spec, const EpisodeTask& task, GnmMo
   const GroundTruth& gt = *groundTruthOf(r);
   const double start_clearance = gt.clearance();
 
-  RunLogMeta meta;
-  meta.robot = robot.name;
-  meta.robot_file = robot.file;
-  meta.map = fs::absolute(spec.map_dir).string();
-  meta.model = model.name();
-  meta.goal_kind = GoalSpec::kindName(goal.kind);
-  meta.goal_value = goal.value;
-  meta.goal_node = rg ? rg->node : -1;
-  meta.frame_rate = robot.frame_rate;
+  RunLogMeta meta = app::navigationLogMeta(robot, fs::absolute(spec.map_dir).string(), model.name(),
+                                           goal, rg ? rg->node : -1);
   meta.world = spec.world_file;
   meta.sim_start = so.start;
   RunLog log(spec.run_dir, meta);

@@ -33,4 +33,16 @@ bool withinLimits(const VelocityCommand& cmd, const RobotConfig& robot) {
   return std::abs(cmd.v) <= robot.max_v + kTol && cmd.vy == 0.0;
 }
 
+double pursuitCurvature(double x, double y) { return 2.0 * y / std::max(1e-9, x * x + y * y); }
+
+VelocityCommand arcCommand(double k, double speed, double k_max, double max_w) {
+  k = std::clamp(k, -k_max, k_max);
+  double v = speed;
+  if (std::abs(k) > 0 && v * std::abs(k) > max_w) v = max_w / std::abs(k);
+  VelocityCommand cmd;
+  cmd.v = v;
+  cmd.w = k * v;
+  return cmd;
+}
+
 }  // namespace gnm

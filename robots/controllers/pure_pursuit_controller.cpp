@@ -44,18 +44,14 @@ VelocityCommand PurePursuitController::compute(const std::vector<NormalisedWaypo
     return clampCommand(cmd, robot, false);
   }
   const double k_max = maxCurvature(robot);
-  double k = 2.0 * y / l2;
+  double k = pursuitCurvature(x, y);
   double arc = std::abs(phi) < 1e-9 ? std::sqrt(l2) : phi * std::sqrt(l2) / std::sin(phi);
   if (std::abs(phi) > std::numbers::pi / 2) {  // behind, ackermann: tightest forward arc
     k = (y >= 0 ? 1.0 : -1.0) * k_max;
     arc = std::sqrt(l2);
   }
-  k = std::clamp(k, -k_max, k_max);
-  double v = std::min(robot.max_v, arc / horizon);
-  if (std::abs(k) > 0 && v * std::abs(k) > robot.max_w) v = robot.max_w / std::abs(k);
-  cmd.v = v;
-  cmd.w = v * k;
-  return clampCommand(cmd, robot, false);
+  return clampCommand(arcCommand(k, std::min(robot.max_v, arc / horizon), k_max, robot.max_w),
+                      robot, false);
 }
 
 void registerPurePursuitController(ControllerRegistry& registry) {

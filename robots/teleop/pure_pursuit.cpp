@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "robots/controllers/command_limits.h"
+
 namespace gnm {
 
 PurePursuit::PurePursuit(std::vector<Eigen::Vector2d> path, Params params)
@@ -58,13 +60,9 @@ VelocityCommand PurePursuit::step(const Pose2& pose) {
     cmd.w = std::copysign(p_.max_w, bearing);
     return cmd;
   }
-  double kappa = 2.0 * local.y() / std::max(1e-9, local.squaredNorm());
-  kappa = std::clamp(kappa, -p_.max_curvature, p_.max_curvature);
-  double v = p_.speed * std::clamp(to_goal / (2.0 * p_.lookahead), 0.3, 1.0);
-  if (std::abs(kappa) * v > p_.max_w) v = p_.max_w / std::abs(kappa);
-  cmd.v = v;
-  cmd.w = kappa * v;
-  return cmd;
+  const double slowing = std::clamp(to_goal / (2.0 * p_.lookahead), 0.3, 1.0);  // near the end
+  return arcCommand(pursuitCurvature(local.x(), local.y()), p_.speed * slowing, p_.max_curvature,
+                    p_.max_w);
 }
 
 }  // namespace gnm

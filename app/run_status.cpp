@@ -1,10 +1,10 @@
-#include "policy/navigator_status.h"
+#include "app/run_status.h"
 
 #include <cstdio>
 
 #include "core/json_writer.h"
 
-namespace gnm {
+namespace gnm::app {
 
 std::string statusLine(const RunLogStep& s, double rate_hz) {
   char node[48] = "node -", sub[48] = "subgoal -";
@@ -39,4 +39,18 @@ std::string resultJsonLine(const NavigationResult& r, const std::string& goal,
   return j.str();
 }
 
-}  // namespace gnm
+RunLogMeta navigationLogMeta(const RobotConfig& robot, const std::string& map,
+                             const std::string& model, const GoalSpec& goal, NodeId goal_node) {
+  RunLogMeta meta;
+  meta.robot = robot.name;
+  meta.robot_file = robot.file;
+  meta.map = map;
+  meta.model = model;
+  meta.goal_kind = GoalSpec::kindName(goal.kind);
+  meta.goal_value = goal.value;
+  meta.goal_node = goal_node;
+  meta.frame_rate = robot.frame_rate;
+  return meta;
+}
+
+}  // namespace gnm::app
