@@ -12,43 +12,18 @@
 
 #include "core/errors.h"
 #include "tests/robots/driver_test_support.h"
+#include "tests/robots/test_bridge.h"
 #include "tests/support/run_gnm.h"
 
 namespace gnm {
 namespace {
 
+using test::Bridge;
+using test::makeBridgeDir;
+using test::processDriver;
+using test::withFrames;
+
 using ::testing::HasSubstr;
-
-struct Bridge {
-  std::filesystem::path dir;
-  std::string log;
-};
-
-Bridge makeBridgeDir(const std::string& name) {
-  Bridge b{test::tempDir(name), ""};
-  b.log = (b.dir / "bridge.log").string();
-  std::filesystem::create_directories(b.dir / "frames");
-  return b;
-}
-
-// A generous frame grace, so a loaded machine that delays the bridge's frames does not fault a
-// test about something else; the stall test sets its own.
-std::string processDriver(const Bridge& b, const std::string& extra_args,
-                          const std::string& more = "", const std::string& frame_grace = "1.0") {
-  return "  type: process\n"
-         "  watchdog_timeout: 0.2\n"
-         "  frame_grace: " +
-         frame_grace + "\n" +
-         // A test's own startup_timeout in `more` replaces this one (a key appears once).
-         (more.find("startup_timeout") == std::string::npos ? "  startup_timeout: 3\n" : "") +
-         "  command: " GNM_PYTHON
-         "\n"
-         "  args: [" +
-         test::sourcePath("tests/robots/bridges/test_bridge.py") + ", --log, " + b.log +
-         extra_args + "]\n" + more;
-}
-
-std::string withFrames(const Bridge& b) { return ", --frames, " + (b.dir / "frames").string(); }
 
 TEST(ProcessRobot, FramesOdometryAndCommandsFlowThroughTheProtocol) {
   const Bridge b = makeBridgeDir("process_flow");

@@ -13,47 +13,10 @@
 namespace gnm {
 namespace {
 
+using test::telloConfig;
+
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-// The Tello's video is H.264 over UDP; these tests give the driver a video file as its camera
-// (driver.camera) so that they need no encoder; the SDK conversation is the real one.
-std::string videoFile() {
-  static const std::string path = [] {
-    const auto dir = test::tempDir("tello_video");
-    const std::string p = (dir / "tello.avi").string();
-    cv::VideoWriter w(p, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30.0,
-                      cv::Size(96, 72));
-    for (int i = 0; i < 30; ++i) w.write(cv::Mat(72, 96, CV_8UC3, cv::Scalar(40, 90, 160)));
-    return p;
-  }();
-  return path;
-}
-
-std::string telloDriver(const test::FakeTello& tello, const std::string& more,
-                        const std::string& response_timeout) {
-  return "  type: tello\n"
-         "  address: 127.0.0.1\n"
-         "  command_port: " +
-         std::to_string(tello.commandPort()) +
-         "\n"
-         "  state_port: " +
-         std::to_string(tello.statePort()) +
-         "\n"
-         "  camera: {source: " +
-         videoFile() +
-         ", loop: true}\n"
-         "  response_timeout: " +
-         response_timeout +
-         "\n"
-         "  watchdog_timeout: 0.3\n" +
-         more;
-}
-
-RobotConfig telloConfig(const test::FakeTello& tello, const std::string& more = "",
-                        const std::string& response_timeout = "1") {
-  return test::robotFrom(telloDriver(tello, more, response_timeout), "holonomic");
-}
 
 // The fault start() raises ("" and a test failure when it starts).
 std::string startFault(TelloRobot& robot) {

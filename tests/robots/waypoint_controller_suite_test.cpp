@@ -61,6 +61,8 @@ std::vector<Case> everyControllerOnEveryBaseItAccepts() {
   return cases;
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.controller; }
+
 class EveryController : public ::testing::TestWithParam<Case> {
  protected:
   RobotConfig robot() const {
