@@ -152,18 +152,14 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
 
   const app::InterruptScope interrupt;
   ro.interrupt = &interrupt.flag();
-  NavigationResult result;
   try {
     r.start();
-    result = runNavigation(r, setup.navigator(), ro, &log);  // stops the robot on every exit
   } catch (const std::exception& e) {
-    r.stop();
-    printer.clear();
     log.finish("failed", e.what(), 0);
     throw;
   }
-  // Ctrl-C: the loop stopped the robot; now the log, then exit.
-  log.finish(toString(result.outcome), result.reason, result.duration);
+  // Stops the robot and finishes the log on every exit, Ctrl-C included.
+  const NavigationResult result = runNavigation(r, setup.navigator(), ro, &log);
   printer.clear();
   if (o.json) {
     ctx.out << app::resultJsonLine(result, rg.describe, log_dir) << "\n";

@@ -225,14 +225,7 @@ EpisodeResult runEpisode(const EpisodeSpec& spec, const EpisodeTask& task, GnmMo
     ro.on_step = spec.on_step;
     ro.on_event = spec.on_event;
     r.start();
-    try {
-      nav = runNavigation(r, setup.navigator(), ro, &log);
-    } catch (const std::exception& e) {
-      r.stop();
-      log.finish("failed", e.what(), 0);
-      throw;
-    }
-    log.finish(toString(nav.outcome), nav.reason, nav.duration);
+    nav = runNavigation(r, setup.navigator(), ro, &log);  // stops the robot, finishes the log
   }
   trajectory.push_back(gt.truePose().translation());
 

@@ -79,17 +79,8 @@ MissionStepResult MissionRunner::go(const MissionStep& s, const std::string& lab
     std::unique_ptr<RunLog> log = make_log_ ? make_log_(name, s.goal, goal) : nullptr;
     NavigationRunOptions o = options_;
     o.safety.time_limit = s.time_limit;
-    NavigationResult nr;
-    try {
-      nr = runNavigation(robot_, setup_.navigator(), o, log.get());
-    } catch (const std::exception& e) {
-      if (log) log->finish("failed", e.what(), 0);
-      throw;
-    }
-    if (log) {
-      log->finish(toString(nr.outcome), nr.reason, nr.duration);
-      r.log = log->dir().string();
-    }
+    const NavigationResult nr = runNavigation(robot_, setup_.navigator(), o, log.get());
+    if (log) r.log = log->dir().string();
     r.outcome = toString(nr.outcome);
     r.reason = nr.reason;
     r.duration += nr.duration;

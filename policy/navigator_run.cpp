@@ -258,7 +258,15 @@ class Loop {
 
 NavigationResult runNavigation(Robot& robot, Navigator& navigator,
                                const NavigationRunOptions& options, RunLog* log) {
-  return Loop(robot, navigator, options, log).run();
+  NavigationResult result;
+  try {
+    result = Loop(robot, navigator, options, log).run();
+  } catch (const std::exception& e) {
+    if (log) log->finish("failed", e.what(), 0);
+    throw;
+  }
+  if (log) log->finish(toString(result.outcome), result.reason, result.duration);
+  return result;
 }
 
 }  // namespace gnm

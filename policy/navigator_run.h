@@ -52,7 +52,8 @@ struct NavigationRunOptions {
 // commands (clamped to the robot's limits) to the robot, and the safety rules around it (see
 // SafetyOptions): late frames, model failures, lost -> recovery -> give up, collisions, a time
 // limit and an interrupt each stop the robot. Every exit path stops the robot before returning
-// (and before an exception leaves). `log` may be null; the caller finishes it.
+// (and before an exception leaves). `log` may be null; it is finished on every exit, "failed"
+// with the error's message when an exception leaves.
 NavigationResult runNavigation(Robot& robot, Navigator& navigator,
                                const NavigationRunOptions& options, RunLog* log);
 

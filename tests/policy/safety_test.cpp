@@ -277,8 +277,7 @@ TEST(RunLog, WritesAndReadsBack) {
     st.parallax = Pose2(0.1, -0.2, 0.05);
     st.parallax_motion = true;
   };
-  const NavigationResult r = runNavigation(s.robot, *s.nav, s.options, &log);
-  log.finish(toString(r.outcome), r.reason, r.duration);
+  const NavigationResult r = runNavigation(s.robot, *s.nav, s.options, &log);  // finishes it
   const RunLogData d = RunLog::read(dir);
   EXPECT_EQ(d.meta.outcome, "reached");
   EXPECT_EQ(d.meta.goal_node, s.ids.back());
