@@ -11,6 +11,7 @@
 #include "app/run_status.h"
 #include "cli/command_context.h"
 #include "cli/command_options.h"
+#include "cli/run_printer.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "core/text.h"
@@ -140,23 +141,9 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
   ro.interrupt = &interrupt.flag();
   if (const GroundTruth* gt = groundTruthOf(robot))  // scoring and drawing only
     ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
-  const bool tty = isatty(2);
-  bool drawn = false;
-  ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) {
-    if (tty) {
-      std::fprintf(stderr, "\r\x1b[K%s", app::statusLine(s, 0).c_str());
-      drawn = true;
-    }
-  };
-  ro.on_event = [&](const RunLogEvent& e) {
-    if (json) {
-      ctx.out << app::eventJsonLine(e) << "\n" << std::flush;
-    } else if (e.kind != "plan" && e.kind != "start") {
-      if (drawn) std::fprintf(stderr, "\r\x1b[K");
-      drawn = false;
-      std::fprintf(stderr, "  t %.1f s: %s: %s\n", e.t, e.kind.c_str(), e.message.c_str());
-    }
-  };
+  RunPrinter printer(ctx, json);
+  ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) { printer.step(s); };
+  ro.on_event = [&](const RunLogEvent& e) { printer.event(e); };
   auto make_log = [&](const std::string& name, const GoalSpec& goal, const ResolvedGoal& resolved) {
     RunLogMeta meta = app::navigationLogMeta(l.robot, m.map, m.model, goal, resolved.node);
     if (simulated) meta.world = m.world;
@@ -164,8 +151,7 @@ int runMission(CommandContext& ctx, const std::string& path, const std::string& 
     return std::make_unique<RunLog>(fs::path(log_dir) / name, meta);
   };
   auto on_step = [&](const MissionStepResult& r) {
-    if (drawn) std::fprintf(stderr, "\r\x1b[K");
-    drawn = false;
+    printer.clear();
     if (json) {
       JsonWriter j;
       j.beginObject().field("event", "step").field("step", r.label).field("what", r.what);

@@ -18,6 +18,7 @@
 #include "cli/command_context.h"
 #include "cli/command_options.h"
 #include "cli/demo_mission.h"
+#include "cli/run_printer.h"
 #include "cli/self_process.h"
 #include "core/errors.h"
 #include "core/json_writer.h"
@@ -45,53 +46,6 @@ struct NavigateArgs {
   std::optional<double> close_threshold, goal_threshold, taught_weight;
   int lost_steps = 8;
   bool json = false, log_frames = false, allow_collisions = false;
-};
-
-// Prints the live status on stderr: one rewritten line on a terminal, else a line every few
-// seconds of robot time; events as lines (or JSON lines on stdout with --json).
-class RunPrinter {
- public:
-  RunPrinter(CommandContext& ctx, bool json) : ctx_(ctx), json_(json), tty_(isatty(2)) {}
-  ~RunPrinter() { clear(); }
-
-  void step(const RunLogStep& s) {
-    const auto now = std::chrono::steady_clock::now();
-    if (have_last_) {
-      const double dt = std::chrono::duration<double>(now - last_).count();
-      if (dt > 0) rate_ = rate_ == 0 ? 1.0 / dt : 0.8 * rate_ + 0.2 / dt;
-    }
-    have_last_ = true;
-    last_ = now;
-    const std::string line = app::statusLine(s, rate_);
-    if (tty_) {
-      std::fprintf(stderr, "\r\x1b[K%s", line.c_str());
-      drawn_ = true;
-    } else if (s.t >= next_print_) {
-      std::fprintf(stderr, "%s\n", line.c_str());
-      next_print_ = s.t + kPrintEvery;
-    }
-  }
-  void event(const RunLogEvent& e) {
-    if (json_) {
-      ctx_.out << app::eventJsonLine(e) << "\n" << std::flush;
-      return;
-    }
-    if (e.kind == "plan") return;
-    clear();
-    std::fprintf(stderr, "t %.1f s: %s: %s\n", e.t, e.kind.c_str(), e.message.c_str());
-  }
-  void clear() {
-    if (drawn_) std::fprintf(stderr, "\r\x1b[K");
-    drawn_ = false;
-  }
-
- private:
-  static constexpr double kPrintEvery = 5.0;  // robot seconds between status lines off a tty
-  CommandContext& ctx_;
-  bool json_, tty_;
-  bool drawn_ = false, have_last_ = false;
-  std::chrono::steady_clock::time_point last_;
-  double rate_ = 0, next_print_ = 0;
 };
 
 int navigate(CommandContext& ctx, const NavigateArgs& o) {
