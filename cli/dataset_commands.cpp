@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <iomanip>
 
+#include "app/model_learner.h"
 #include "cli/command_context.h"
 #include "cli/command_options.h"
 #include "core/json_writer.h"
-#include "policy/model_learner.h"
-#include "robots/dataset/dataset_collector.h"
+#include "dataset/dataset_collector.h"
 #include "robots/robot_catalog.h"
 
 namespace gnm::cli {
@@ -99,7 +99,8 @@ void registerDatasetCommands(CLI::App& app, CommandContext& ctx) {
       o->mount_yaw_jitter_deg = (*mount_jitter)[2];
     }
     ctx.run = [&ctx, o, robots, json, policy] {
-      if (!policy->empty()) o->learner = std::make_shared<ModelLearner>(GnmModel::load(*policy));
+      if (!policy->empty())
+        o->learner = std::make_shared<app::ModelLearner>(GnmModel::load(*policy));
       RobotCatalog catalog;
       for (const auto& r : *robots) o->robots.push_back(catalog.load(r));
       DatasetCollector collector(*o);

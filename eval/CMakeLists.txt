@@ -1,1 +1,1 @@
-gnm_room(eval DEPS gnm_app gnm_policy gnm_mapping gnm_robots gnm_core)
+gnm_room(eval DEPS gnm_app gnm_dataset gnm_policy gnm_mapping gnm_robots gnm_core)

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/json_writer.h"
+#include "dataset/perturbed_states.h"
 #include "policy/gnm_model.h"
-#include "robots/dataset/perturbed_states.h"
 #include "robots/robot_config.h"
 #include "robots/sim/world.h"
 

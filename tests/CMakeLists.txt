@@ -42,7 +42,7 @@ add_test(NAME gnm_model_fixtures
 set_tests_properties(gnm_model_fixtures PROPERTIES FIXTURES_SETUP gnm_model LABELS unit TIMEOUT 600)
 target_compile_definitions(gnm_test_support INTERFACE GNM_MODEL_FIXTURES="${GNM_MODEL_FIXTURES}")
 
-foreach(room core robots mapping app eval)
+foreach(room core robots mapping dataset app eval)
   gnm_test_folder(${room} unit)
 endforeach()
 gnm_test_folder(policy unit gnm_model)

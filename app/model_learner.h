@@ -3,10 +3,10 @@
 #include <memory>
 #include <vector>
 
+#include "dataset/branch_starts.h"
 #include "policy/gnm_model.h"
-#include "robots/dataset/branch_starts.h"
 
-namespace gnm {
+namespace gnm::app {
 
 // The GNM as the learner of a DAgger round (`gnm dataset collect --policy MODEL.yaml`): the
 // waypoints its action head predicts toward the goal image, as the navigator's `policy` method
@@ -29,4 +29,4 @@ class ModelLearner : public Learner {
   std::unique_ptr<GnmModel> model_;
 };
 
-}  // namespace gnm
+}  // namespace gnm::app

@@ -1,4 +1,4 @@
-#include "robots/dataset/numpy_pickle.h"
+#include "dataset/numpy_pickle.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,9 @@ TEST(NumpyPickle, PythonReadsRealNumpyArrays) {
                           {"yaw", {{3}, {0.1, -3.14159, 2.5}}}});
   const std::string check =
       "import pickle, numpy as np\n"
-      "d = pickle.load(open('" + file + "', 'rb'))\n"
+      "d = pickle.load(open('" +
+      file +
+      "', 'rb'))\n"
       "assert sorted(d) == ['position', 'yaw'], d.keys()\n"
       "p, y = d['position'], d['yaw']\n"
       "assert isinstance(p, np.ndarray) and p.dtype == np.float64 and p.shape == (3, 2)\n"

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <cstdint>
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -96,7 +96,7 @@ struct PerturbedStateOptions {
 };
 
 // The speed (share of max_v) the probed robot is taken to drive at: the middle of the scripted
-// operator's 0.6-1.0 x max_v (robots/dataset/dataset_collector.cpp).
+// operator's 0.6-1.0 x max_v (dataset/dataset_collector.cpp).
 constexpr double kSpeedFraction = 0.8;
 // Perturbations beyond these are not states a robot drives in (and lateral ones leave the room).
 constexpr double kMaxHeadingOffsetDeg = 180;

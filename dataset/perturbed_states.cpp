@@ -1,4 +1,4 @@
-#include "robots/dataset/perturbed_states.h"
+#include "dataset/perturbed_states.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,8 @@
 namespace gnm {
 namespace {
 
-constexpr double kRouteMargin = 0.1;      // m of clearance routes keep beyond the robot's radius
-constexpr int kRouteTriesPerRoute = 4;    // planning attempts per route wanted before giving up
+constexpr double kRouteMargin = 0.1;    // m of clearance routes keep beyond the robot's radius
+constexpr int kRouteTriesPerRoute = 4;  // planning attempts per route wanted before giving up
 constexpr int kMaxGoalSteps = 40;
 constexpr int kMaxContextFrames = 32;
 
@@ -31,8 +31,8 @@ Eigen::Vector2d RouteCurve::at(double s) const {
   if (points_.size() == 1) return points_[0];
   s = std::clamp(s, 0.0, length());
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s);
-  const std::size_t i = std::min<std::size_t>(
-      std::max<std::ptrdiff_t>(1, it - cumulative_.begin()), points_.size() - 1);
+  const std::size_t i = std::min<std::size_t>(std::max<std::ptrdiff_t>(1, it - cumulative_.begin()),
+                                              points_.size() - 1);
   const double seg = cumulative_[i] - cumulative_[i - 1];
   const double f = seg > 0 ? (s - cumulative_[i - 1]) / seg : 0.0;
   return points_[i - 1] + f * (points_[i] - points_[i - 1]);

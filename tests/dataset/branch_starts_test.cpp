@@ -1,6 +1,6 @@
 // Where the branches of a drive start: a learner's own drive along a route (DAgger) and the
 // expert's way back from a state, in a hand-built room.
-#include "robots/dataset/branch_starts.h"
+#include "dataset/branch_starts.h"
 
 #include <gtest/gtest.h>
 
@@ -43,8 +43,8 @@ TEST(BranchStarts, ALearnerThatFollowsTheRouteHandsOverStatesSpreadAlongIt) {
   const RobotConfig robot = sim::test::testRobot();
   const sim::RoutePlanner planner(*room(), robot);
   ConstantLearner straight(0.0);
-  const LearnerDrive d =
-      driveLearner(straight, room(), planner.map(), robot, kStraight, 0.4, 4, LearnerDriveOptions{});
+  const LearnerDrive d = driveLearner(straight, room(), planner.map(), robot, kStraight, 0.4, 4,
+                                      LearnerDriveOptions{});
   EXPECT_EQ(d.ended, "reached");
   EXPECT_GT(straight.calls, 10);
   EXPECT_GT(d.driven, 7.0);
@@ -93,7 +93,8 @@ TEST(BranchStarts, TheExpertGoesStraightBackWhereItCanAndPlansAroundWhatIsInTheW
   ASSERT_TRUE(around);
   EXPECT_NEAR((around->front() - hidden.state.translation()).norm(), 0, 0.05)
       << "a planned path starts at the state";
-  for (const auto& p : *around) EXPECT_TRUE(planner.map().discFree(p.x(), p.y(), 0.19)) << p.transpose();
+  for (const auto& p : *around)
+    EXPECT_TRUE(planner.map().discFree(p.x(), p.y(), 0.19)) << p.transpose();
   EXPECT_NEAR(around->back().x(), 4, 1e-9);
 }
 

@@ -1,4 +1,4 @@
-#include "robots/dataset/numpy_pickle.h"
+#include "dataset/numpy_pickle.h"
 
 #include <cstdint>
 #include <cstring>
@@ -61,7 +61,8 @@ class PickleWriter {
 void writeArray(PickleWriter& w, const PickleArray& a) {
   std::size_t count = 1;
   for (std::size_t s : a.shape) count *= s;
-  if (count != a.data.size()) throw std::invalid_argument("pickle: array shape does not match its data");
+  if (count != a.data.size())
+    throw std::invalid_argument("pickle: array shape does not match its data");
   // _reconstruct(ndarray, (0,), b'b')
   w.global("numpy.core.multiarray", "_reconstruct");
   w.global("numpy", "ndarray");

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/pose.h"
+#include "dataset/perturbed_states.h"
 #include "robots/controllers/waypoint_controller.h"
-#include "robots/dataset/perturbed_states.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -56,9 +56,9 @@ class Learner {
 };
 
 struct LearnerDriveOptions {
-  int goal_steps = 8;           // the goal image is the view this many frames further on the route
-  double max_stray = 1.5;       // m off the route at which the drive ends (the expert takes over)
-  double time_factor = 2.0;     // the drive ends after this x the route's time at the drive's speed
+  int goal_steps = 8;        // the goal image is the view this many frames further on the route
+  double max_stray = 1.5;    // m off the route at which the drive ends (the expert takes over)
+  double time_factor = 2.0;  // the drive ends after this x the route's time at the drive's speed
   std::uint64_t seed = 1;
 };
 

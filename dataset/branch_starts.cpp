@@ -1,4 +1,4 @@
-#include "robots/dataset/branch_starts.h"
+#include "dataset/branch_starts.h"
 
 #include <algorithm>
 #include <cmath>
@@ -174,9 +174,9 @@ LearnerDrive driveLearner(Learner& learner, const std::shared_ptr<const sim::Wor
   // Spread over the drive, and always the last.
   const int n = std::min<int>(wanted, static_cast<int>(visited.size()));
   for (int i = 0; i < n; ++i) {
-    const std::size_t k = n == 1 ? visited.size() - 1
-                                 : static_cast<std::size_t>(std::lround(
-                                       double(i) * (visited.size() - 1) / (n - 1)));
+    const std::size_t k =
+        n == 1 ? visited.size() - 1
+               : static_cast<std::size_t>(std::lround(double(i) * (visited.size() - 1) / (n - 1)));
     out.starts.push_back(visited[k]);
   }
   out.starts.back().origin += ", where its drive ended (" + out.ended + ")";

@@ -1,4 +1,6 @@
-#include "robots/dataset/dataset_collector.h"
+#include "dataset/dataset_collector.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,11 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <set>
-#include <yaml-cpp/yaml.h>
 
 #include "core/errors.h"
-#include "robots/dataset/numpy_pickle.h"
-#include "robots/dataset/perturbed_states.h"
+#include "dataset/numpy_pickle.h"
+#include "dataset/perturbed_states.h"
 #include "robots/sim/renderer.h"
 #include "robots/sim/route_planner.h"
 #include "robots/sim/sim_robot.h"
@@ -35,10 +36,12 @@ constexpr int kEndpointTries = 40;
 constexpr double kDropBeforeCollision_s = 1.5;
 constexpr double kWideMargin = 0.2;     // m beyond the radius that routes keep when they can
 constexpr double kNarrowMargin = 0.05;  // and when they cannot
-constexpr double kMaxLookahead = 1.2;     // m: longer ones cut corners into door frames
-constexpr double kSlowClearance = 0.6;    // m of free space beyond the radius below which the operator slows
+constexpr double kMaxLookahead = 1.2;   // m: longer ones cut corners into door frames
+constexpr double kSlowClearance =
+    0.6;  // m of free space beyond the radius below which the operator slows
 constexpr double kMinSpeedFraction = 0.35;
-constexpr double kQuietClearance = 0.25;  // m of free space beyond the radius below which the wander fades
+constexpr double kQuietClearance =
+    0.25;  // m of free space beyond the radius below which the wander fades
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   std::uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ULL + (a << 6) + (a >> 2));
@@ -67,8 +70,8 @@ struct Job {
 
 struct TrajectoryResult {
   int frames = 0;
-  double length = 0;  // metres between consecutive samples, summed
-  std::string ended = "no route";  // why the drive ended
+  double length = 0;                 // metres between consecutive samples, summed
+  std::string ended = "no route";    // why the drive ended
   CameraConfig camera, view_camera;  // the mounts the frames (and view/) were rendered from
   std::string perturbation;          // recovery branches: the state it started in
 };
@@ -187,12 +190,14 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
   path.speed = speed;
   // Short lookaheads track tightly (sharp turns); long ones cut corners smoothly.
   path.lookahead = std::clamp(speed * (1.0 + 2.0 * unit(rng)), 0.3, kMaxLookahead);
-  if (robot.drive == DriveType::kAckermann) path.lookahead = std::max(path.lookahead, robot.geometry.wheelbase * 1.5);
+  if (robot.drive == DriveType::kAckermann)
+    path.lookahead = std::max(path.lookahead, robot.geometry.wheelbase * 1.5);
 
   sim::SimOptions sim_options;
   sim_options.world = world;
   Eigen::Vector2d d = route->waypoints[1] - route->waypoints[0];
-  sim_options.start = Pose2(route->waypoints[0].x(), route->waypoints[0].y(), std::atan2(d.y(), d.x()));
+  sim_options.start =
+      Pose2(route->waypoints[0].x(), route->waypoints[0].y(), std::atan2(d.y(), d.x()));
   sim_options.seed = job.seed;
   double max_seconds = o.max_seconds;
   std::optional<BranchStart> recovery;
@@ -293,7 +298,8 @@ TrajectoryResult drive(const Job& job, const std::shared_ptr<const sim::World>& 
     for (const auto& e : sim.pollEvents()) collided |= e.kind == RobotEvent::Kind::kCollision;
     if (collided) {
       // The last moments before a crash teach driving into things: drop them.
-      const int drop = std::min<int>(result.frames, int(std::ceil(kDropBeforeCollision_s * robot.frame_rate)));
+      const int drop =
+          std::min<int>(result.frames, int(std::ceil(kDropBeforeCollision_s * robot.frame_rate)));
       for (int i = result.frames - drop; i < result.frames; ++i) {
         fs::remove(dir / (std::to_string(i) + ".jpg"));
         fs::remove(dir / kViewFolder / (std::to_string(i) + ".jpg"));
@@ -362,8 +368,9 @@ void DatasetCollector::validate() {
     throw InputError("--recovery: expected 0 to 50 branches per drive, got " +
                      std::to_string(options_.recovery));
   if (options_.learner && options_.recovery < 1)
-    throw InputError("--policy: give --recovery N, the states of each drive the model's own drive "
-                     "hands to the expert");
+    throw InputError(
+        "--policy: give --recovery N, the states of each drive the model's own drive "
+        "hands to the expert");
   if (!(options_.recovery_seconds > 0) || !std::isfinite(options_.recovery_seconds))
     throw InputError("--recovery-seconds: expected a positive number of seconds");
   if (!(options_.recovery_weight > 0) || !std::isfinite(options_.recovery_weight))
@@ -395,7 +402,8 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
   const fs::path out = options_.out;
   fs::create_directories(out);
   worlds_ = options_.world_files;
-  std::vector<std::string> styles = options_.styles.empty() ? sim::worldStyleNames() : options_.styles;
+  std::vector<std::string> styles =
+      options_.styles.empty() ? sim::worldStyleNames() : options_.styles;
   for (int i = 0; i < options_.generate; ++i) {
     const std::string style = styles[i % styles.size()];
     char name[64];
@@ -415,12 +423,14 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
   }
   // The last worlds of the list are held out (generated worlds cycle through the styles, so the
   // test worlds cover several styles).
-  const int n_test = options_.test_fraction > 0
-                         ? std::max(1, static_cast<int>(std::lround(worlds_.size() * options_.test_fraction)))
-                         : 0;
+  const int n_test =
+      options_.test_fraction > 0
+          ? std::max(1, static_cast<int>(std::lround(worlds_.size() * options_.test_fraction)))
+          : 0;
   if (n_test >= static_cast<int>(worlds_.size()) && options_.test_fraction > 0)
-    throw InputError("holding out " + std::to_string(n_test) + " of " + std::to_string(worlds_.size()) +
-                     " worlds leaves none to train on: give more worlds or a smaller --test-fraction");
+    throw InputError(
+        "holding out " + std::to_string(n_test) + " of " + std::to_string(worlds_.size()) +
+        " worlds leaves none to train on: give more worlds or a smaller --test-fraction");
   CollectSummary summary;
   std::vector<Job> jobs;
   for (size_t w = 0; w < worlds_.size(); ++w) {
@@ -575,9 +585,9 @@ CollectSummary DatasetCollector::run(const std::function<void(const CollectProgr
           << YAML::Value << robot.camera.fov_deg << YAML::Key << "mount_height" << YAML::Value
           << robot.camera.mount_height << YAML::Key << "width" << YAML::Value << robot.camera.width
           << YAML::Key << "height" << YAML::Value << robot.camera.height << YAML::EndMap;
-      cfg << YAML::Key << "trajectories" << YAML::Value << YAML::Flow << YAML::BeginMap
-          << YAML::Key << "train" << YAML::Value << d.train << YAML::Key << "test" << YAML::Value
-          << d.test << YAML::EndMap;
+      cfg << YAML::Key << "trajectories" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+          << "train" << YAML::Value << d.train << YAML::Key << "test" << YAML::Value << d.test
+          << YAML::EndMap;
       cfg << YAML::Key << "frames" << YAML::Value << d.frames << YAML::EndMap;
     }
   }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "robots/dataset/branch_starts.h"
+#include "dataset/branch_starts.h"
 #include "robots/robot_config.h"
 
 namespace gnm {
@@ -34,8 +34,8 @@ struct CollectOptions {
   double world_size = 0;                 // metres per side of generated worlds (0: style default)
   std::vector<RobotConfig> robots;
   std::string out;
-  int trajectories = 4;          // per world and robot
-  double route_length = 15.0;    // metres per trajectory (goal-directed; exploration chains legs)
+  int trajectories = 4;        // per world and robot
+  double route_length = 15.0;  // metres per trajectory (goal-directed; exploration chains legs)
   double exploration_fraction = 0.5;  // share of trajectories that wander through several legs
   // The scripted operator's steering wanders: an Ornstein-Uhlenbeck perturbation of w of up to
   // this fraction of max_w (each trajectory draws its own level in [0, steer_noise]), so the
@@ -85,8 +85,6 @@ struct CollectOptions {
   std::string dataset_suffix;
 };
 
-
-
 struct CollectProgress {
   int done = 0, total = 0, skipped = 0, dropped = 0;
   long long frames = 0;
@@ -95,7 +93,7 @@ struct CollectProgress {
 
 struct CollectSummary {
   int trajectories = 0, resumed = 0, dropped = 0;
-  int recovery = 0;  // of the trajectories, recovery branches
+  int recovery = 0;                            // of the trajectories, recovery branches
   std::map<std::string, int> dropped_because;  // why the dropped drives ended early
   long long frames = 0;
   std::vector<std::string> train_worlds, test_worlds;

@@ -1,6 +1,6 @@
 // Perturbed states off a route: contexts along the motion that led there, the goal ahead on the
 // route, stopped robots, seeds, bad options.
-#include "robots/dataset/perturbed_states.h"
+#include "dataset/perturbed_states.h"
 
 #include <gtest/gtest.h>
 
