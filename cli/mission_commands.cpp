@@ -7,6 +7,7 @@
 #include <iomanip>
 
 #include "app/interrupt_scope.h"
+#include "app/mission_session.h"
 #include "app/run_folder.h"
 #include "app/run_status.h"
 #include "cli/command_context.h"
@@ -15,93 +16,14 @@
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "core/text.h"
-#include "mapping/world_start.h"
 #include "policy/mission.h"
 #include "policy/mission_runner.h"
-#include "policy/navigator_setup.h"
-#include "robots/robot_catalog.h"
 #include "robots/robot_factory.h"
 #include "robots/sim/ground_truth.h"
-#include "robots/sim/sim_options.h"
-#include "robots/sim/start_noise.h"
-#include "robots/sim/world.h"
 
 namespace gnm::cli {
 namespace {
 namespace fs = std::filesystem;
-
-// The mission's objects, loaded and checked completely before anything moves. Problems with the
-// files the mission names are reported at the mission's line for that key.
-struct LoadedMission {
-  Mission mission;
-  RobotConfig robot;
-  std::unique_ptr<NavigatorSetup> setup;
-  // Simulated: the robot, already put down where the mission starts, and that pose.
-  std::unique_ptr<Robot> sim_robot;
-  sim::SimOptions sim;
-  std::optional<NodeId> start_node;  // where the robot starts in the map, when known
-};
-
-// Puts the simulated robot down at sim.start, or else near the map's teach start (the simulator
-// harness reads that pose from the map; the navigator never sees it). Returns the node the robot
-// starts at, when it is known.
-std::optional<NodeId> placeSimRobot(LoadedMission& l, bool realtime) {
-  const Mission& m = l.mission;
-  l.sim.world = sim::World::loadShared(m.world);
-  l.sim.seed = m.seed;
-  l.sim.realtime = realtime;
-  if (m.start) {
-    l.sim.start = m.start;
-    try {
-      l.sim_robot = makeRobot(l.robot, &l.sim);
-    } catch (const InputError& e) {
-      throw ConfigError(m.file, m.start_line, "sim.start", e.what());
-    }
-    return std::nullopt;
-  }
-  const TeachStart teach = teachStart(l.setup->store(), l.setup->map());
-  if (!teach.pose)
-    throw ConfigError(m.file, m.world_line, "sim",
-                      "expected sim.start: [x, y, yaw]: the map " + m.map +
-                          " does not keep where its first node (node " +
-                          std::to_string(teach.node) + ", traversal " +
-                          std::to_string(teach.traversal) +
-                          ") was in the world (recorded before gnm kept it, imported, or not in "
-                          "the simulator)");
-  sim::Rng rng(m.seed);
-  try {
-    l.sim_robot = sim::makeRobotNear(l.robot, l.sim, *teach.pose, sim::StartNoise{}, rng);
-  } catch (const InputError& e) {
-    throw ConfigError(m.file, m.world_line, "sim",
-                      "the map's teach start (node " + std::to_string(teach.node) +
-                          ") is not a free pose in " + m.world + ": " + e.what());
-  }
-  return teach.node;
-}
-
-LoadedMission loadMission(const std::string& path, bool realtime = false) {
-  LoadedMission l;
-  l.mission = Mission::load(path);
-  const Mission& m = l.mission;
-  auto at = [&](int line, const char* key, auto&& f) {
-    try {
-      return f();
-    } catch (const ConfigError&) {
-      throw;
-    } catch (const InputError& e) {
-      throw ConfigError(m.file, line, key, e.what());
-    }
-  };
-  l.robot = at(m.robot_line, "robot", [&] { return RobotCatalog().load(m.robot); });
-  if (!m.world.empty())
-    at(m.world_line, "sim.world", [&] { return sim::World::loadShared(m.world); });
-  l.setup = at(m.map_line, "map",
-               [&] { return std::make_unique<NavigatorSetup>(m.map, m.model, l.robot); });
-  validateMission(m, *l.setup);
-  if (!m.world.empty()) l.start_node = placeSimRobot(l, realtime);
-  checkMissionRoutes(m, *l.setup, l.start_node);
-  return l;
-}
 
 void describeSteps(std::ostream& out, const std::vector<MissionStep>& steps, int indent) {
   for (const auto& s : steps) {
@@ -122,7 +44,7 @@ void describeSteps(std::ostream& out, const std::vector<MissionStep>& steps, int
 
 int runMission(CommandContext& ctx, const std::string& path, const std::string& log_arg, bool json,
                bool realtime) {
-  LoadedMission l = loadMission(path, realtime);
+  app::LoadedMission l = app::loadMission(path, realtime);
   const Mission& m = l.mission;
   const bool simulated = !m.world.empty();
   std::unique_ptr<Robot> robot_ptr =
@@ -211,7 +133,7 @@ void registerMissionCommands(CLI::App& app, CommandContext& ctx) {
     cmd->callback([&ctx, path] {
       ctx.run = [&ctx, path] {
         return pathErrorsAreBadInput([&] {
-          LoadedMission l = loadMission(*path);
+          app::LoadedMission l = app::loadMission(*path);
           ctx.out << *path << ": ok: robot " << l.robot.name << ", map " << l.mission.map << " ("
                   << l.setup->map().nodeCount() << " nodes), " << l.mission.goCount() << " go steps"
                   << (l.mission.world.empty() ? "" : ", simulated in " + l.mission.world) << "\n";
