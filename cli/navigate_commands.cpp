@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app/goal_navigation.h"
 #include "app/interrupt_scope.h"
 #include "app/robot_from_flags.h"
 #include "app/run_folder.h"
@@ -58,67 +59,45 @@ int navigate(CommandContext& ctx, const NavigateArgs& o) {
   if (!(o.taught_weight.value_or(0) >= 0 && o.taught_weight.value_or(0) <= 1))
     throw InputError("--taught-weight: expected a share in [0, 1]");
   const RobotOptions& d = o.drive;
-  const app::RobotFlags flags{d.world, d.start, d.seed, d.realtime};
-  app::checkRobotFlags(flags);  // before the map and the model load
-  GoalSpec goal;
-  goal.kind = !o.node.empty()   ? GoalSpec::Kind::kNode
-              : !o.name.empty() ? GoalSpec::Kind::kName
-                                : GoalSpec::Kind::kImage;
-  goal.value = !o.node.empty() ? o.node : !o.name.empty() ? o.name : o.image;
+  app::GoalNavigationRequest request;
+  request.robot = d.robot;
+  request.flags = {d.world, d.start, d.seed, d.realtime};
+  app::checkRobotFlags(request.flags);  // before the navigator file loads
+  request.map = o.map;
+  request.model = o.model;
+  request.goal.kind = !o.node.empty()   ? GoalSpec::Kind::kNode
+                      : !o.name.empty() ? GoalSpec::Kind::kName
+                                        : GoalSpec::Kind::kImage;
+  request.goal.value = !o.node.empty() ? o.node : !o.name.empty() ? o.name : o.image;
+  request.navigator = o.navigator.empty() ? NavigatorOptions{} : loadNavigatorOptions(o.navigator);
+  if (o.close_threshold) request.navigator.close_threshold = *o.close_threshold;
+  if (o.goal_threshold) request.navigator.goal_threshold = *o.goal_threshold;
+  if (o.taught_weight) request.navigator.taught_path_weight = *o.taught_weight;
+  request.safety.time_limit = o.time_limit;
+  request.safety.lost_steps = o.lost_steps;
+  request.safety.stop_on_collision = !o.allow_collisions;
+  request.log_frames = o.log_frames;
+  request.log_dir = o.log;
+  app::GoalNavigation navigation(request);
 
-  const RobotConfig robot = RobotCatalog().load(d.robot);
-  NavigatorOptions nopt =
-      o.navigator.empty() ? NavigatorOptions{} : loadNavigatorOptions(o.navigator);
-  if (o.close_threshold) nopt.close_threshold = *o.close_threshold;
-  if (o.goal_threshold) nopt.goal_threshold = *o.goal_threshold;
-  if (o.taught_weight) nopt.taught_path_weight = *o.taught_weight;
-  NavigatorSetup setup(o.map, o.model, robot, nopt);
-  setup.checkGoal(goal);
-
-  app::OpenedRobot opened = app::openRobot(robot, flags);
-  Robot& r = *opened.robot;
-  const ResolvedGoal rg = setup.setGoal(goal);
-
-  RunLogMeta meta = app::navigationLogMeta(robot, fs::absolute(o.map).string(),
-                                           fs::absolute(o.model).string(), goal, rg.node);
-  meta.frames = o.log_frames;
-  if (opened.simulated()) {
-    meta.world = fs::absolute(d.world).string();
-    meta.sim_start = opened.sim->start;
-  }
-  const std::string log_dir = o.log.empty() ? app::newRunFolderName("navigate") : o.log;
-  RunLog log(log_dir, meta);
-
-  NavigationRunOptions ro;
-  ro.safety.time_limit = o.time_limit;
-  ro.safety.lost_steps = o.lost_steps;
-  ro.safety.stop_on_collision = !o.allow_collisions;
-  ro.log_frames = o.log_frames;
-  if (const GroundTruth* gt = groundTruthOf(r)) {  // scoring and drawing only
-    ro.annotate = [gt](RunLogStep& s) { s.true_pose = gt->truePose(); };
-  }
-  RunPrinter printer(ctx, o.json);
-  ro.on_step = [&](const RunLogStep& s, const NavigatorStep&) { printer.step(s); };
-  ro.on_event = [&](const RunLogEvent& e) { printer.event(e); };
+  const std::string& goal = navigation.goal().describe;
+  const std::string& log_dir = navigation.logDir();
   if (!o.json)
-    std::fprintf(stderr, "navigating %s to %s over %s (%zu nodes); log %s\n", robot.name.c_str(),
-                 rg.describe.c_str(), o.map.c_str(), setup.map().nodeCount(), log_dir.c_str());
-
+    std::fprintf(stderr, "navigating %s to %s over %s (%zu nodes); log %s\n",
+                 navigation.robot().name.c_str(), goal.c_str(), o.map.c_str(),
+                 navigation.setup().map().nodeCount(), log_dir.c_str());
+  RunPrinter printer(ctx, o.json);
   const app::InterruptScope interrupt;
-  ro.interrupt = &interrupt.flag();
-  try {
-    r.start();
-  } catch (const std::exception& e) {
-    log.finish("failed", e.what(), 0);
-    throw;
-  }
-  // Stops the robot and finishes the log on every exit, Ctrl-C included.
-  const NavigationResult result = runNavigation(r, setup.navigator(), ro, &log);
+  NavigationRunOptions hooks;
+  hooks.on_step = [&](const RunLogStep& s, const NavigatorStep&) { printer.step(s); };
+  hooks.on_event = [&](const RunLogEvent& e) { printer.event(e); };
+  hooks.interrupt = &interrupt.flag();
+  const NavigationResult result = navigation.run(hooks);
   printer.clear();
   if (o.json) {
-    ctx.out << app::resultJsonLine(result, rg.describe, log_dir) << "\n";
+    ctx.out << app::resultJsonLine(result, goal, log_dir) << "\n";
   } else {
-    ctx.out << (result.reached() ? "reached " : "did not reach ") << rg.describe << ": "
+    ctx.out << (result.reached() ? "reached " : "did not reach ") << goal << ": "
             << toString(result.outcome) << " (" << result.reason << ") after " << std::fixed
             << std::setprecision(1) << result.duration << " s, " << result.steps << " steps; log "
             << log_dir << "\n";
