@@ -156,9 +156,9 @@ void BM_LinkQuality(benchmark::State& state, const char* style, std::uint64_t se
     gnm::NodeImages images(store.dir());
     gnm::NodeEmbeddings embeddings(*model, map, images);
     gnm::LinkerOptions link_options;
-    if (const char* t = std::getenv("GNM_BENCH_LINK_THRESHOLD")) link_options.threshold = std::stod(t);
-    const gnm::LinkReport report =
-        gnm::Linker(*model, images, link_options).link(map, embeddings);
+    if (const char* t = std::getenv("GNM_BENCH_LINK_THRESHOLD"))
+      link_options.threshold = std::stod(t);
+    const gnm::LinkReport report = gnm::Linker(*model, images, link_options).link(map, embeddings);
     state.counters["threshold"] = link_options.threshold;
 
     std::size_t plausible = 0;

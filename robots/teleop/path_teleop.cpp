@@ -19,8 +19,7 @@ PathTeleop::PathTeleop(const TeleopPath& path, const RobotConfig& robot, PoseSou
   // Commands change once a frame: a robot that covers more than half the lookahead between two
   // of them overshoots every correction and orbits the path (a Jackal at 2 m/s and 4 Hz moves
   // 0.5 m a frame against a 0.4 m lookahead).
-  if (robot.frame_rate > 0)
-    p.speed = std::min(p.speed, 0.5 * path_.lookahead * robot.frame_rate);
+  if (robot.frame_rate > 0) p.speed = std::min(p.speed, 0.5 * path_.lookahead * robot.frame_rate);
   p.lookahead = path_.lookahead;
   p.goal_tolerance = path_.goal_tolerance;
   p.max_w = robot.max_w;

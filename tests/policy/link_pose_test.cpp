@@ -2,12 +2,12 @@
 // poseLinks() giving both directions of each link one pose: simulator renderings of one place
 // taught twice, the second time from a known offset and in another odometry frame.
 #include "policy/link_pose.h"
-#include "policy/view_place_check.h"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
+#include "policy/view_place_check.h"
 #include "robots/sim/occupancy_map.h"
 #include "robots/sim/renderer.h"
 #include "robots/sim/world_generator.h"
