@@ -1,7 +1,7 @@
 // One behavioural suite every Robot driver passes (OMPL-style, as the controllers share one):
 // the simulator, the process driver against the test bridge, the Tello driver against the fake
-// Tello. Each case says how to see whether its base is moving; the suite does the rest. (The ros
-// driver's tests need a ROS master and live in ros_robot_test.cpp.)
+// Tello, and (built with roscpp) the ros driver against a real master and test node. Each case
+// says how to see whether its base is moving; the suite does the rest.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,10 +12,14 @@
 
 #include "robots/drivers/process_robot.h"
 #include "robots/drivers/tello_robot.h"
+#ifdef GNM_HAVE_ROS
+#include "robots/drivers/ros_robot.h"
+#endif
 #include "robots/sim/ground_truth.h"
 #include "robots/sim/sim_robot.h"
 #include "tests/robots/driver_test_support.h"
 #include "tests/robots/fake_tello.h"
+#include "tests/robots/ros_world.h"
 #include "tests/robots/sim_test_worlds.h"
 #include "tests/robots/test_bridge.h"
 
@@ -35,18 +39,26 @@ struct DriverCase {
   std::function<DriverFixture()> make;
 };
 
-// The bridge's last base command, from its log: "cmd V VY W" or "stop".
-bool bridgeMoving(const std::string& log) {
+// The last velocity a log of "cmd V VY W" / "twist V VY W" lines says the base was sent.
+bool lastLoggedMoving(const std::string& log, const std::string& word) {
   const std::string text = test::readText(log);
-  const auto cmd = text.rfind("cmd "), stop = text.rfind("stop");
-  if (cmd == std::string::npos || (stop != std::string::npos && stop > cmd)) return false;
+  const auto at = text.rfind(word + " ");
+  if (at == std::string::npos) return false;
   double v = 0, vy = 0, w = 0;
-  std::sscanf(text.c_str() + cmd, "cmd %lf %lf %lf", &v, &vy, &w);
+  std::sscanf(text.c_str() + at + word.size(), "%lf %lf %lf", &v, &vy, &w);
   return v != 0 || vy != 0 || w != 0;
 }
 
+// The bridge's last base command, from its log: "cmd V VY W", or "stop" after it.
+bool bridgeMoving(const std::string& log) {
+  const std::string text = test::readText(log);
+  const auto cmd = text.rfind("cmd "), stop = text.rfind("stop");
+  if (stop != std::string::npos && (cmd == std::string::npos || stop > cmd)) return false;
+  return lastLoggedMoving(log, "cmd");
+}
+
 std::vector<DriverCase> everyDriver() {
-  return {
+  std::vector<DriverCase> cases = {
       {"sim",
        [] {
          sim::SimOptions so;
@@ -83,6 +95,18 @@ std::vector<DriverCase> everyDriver() {
          return f;
        }},
   };
+#ifdef GNM_HAVE_ROS
+  cases.push_back({"ros", [] {
+                     auto world = std::make_shared<test::RosWorld>("driver_suite_ros");
+                     DriverFixture f;
+                     f.robot = std::make_unique<RosRobot>(world->config());
+                     f.base_moving = [world] { return lastLoggedMoving(world->log, "twist"); };
+                     f.cut_link = [world] { world->master->terminate(0.0); };
+                     f.other_side = world;
+                     return f;
+                   }});
+#endif
+  return cases;
 }
 
 void PrintTo(const DriverCase& c, std::ostream* os) { *os << c.name; }
@@ -106,7 +130,7 @@ TEST_P(EveryDriver, FramesComeAtTheConfiguredSizeWithRisingStamps) {
   f.robot->start();
   double last_stamp = -1;
   for (int i = 0; i < 3; ++i) {
-    const auto frame = f.robot->nextFrame(2.0);
+    const auto frame = f.robot->nextFrame(5.0);  // a ros master takes a moment to connect
     ASSERT_TRUE(frame) << "frame " << i;
     EXPECT_EQ(frame->image.cols, f.robot->config().camera.width);
     EXPECT_EQ(frame->image.rows, f.robot->config().camera.height);

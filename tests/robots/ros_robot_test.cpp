@@ -11,6 +11,7 @@
 #include "robots/drivers/child_process.h"
 #include "robots/drivers/ros_robot.h"
 #include "tests/robots/driver_test_support.h"
+#include "tests/robots/ros_world.h"
 #include "tests/support/run_gnm.h"
 
 namespace gnm {
@@ -18,45 +19,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-int freeTcpPort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
-// A master and the test robot node, each a real process.
-struct RosWorld {
-  explicit RosWorld(const std::string& name, const std::string& encoding = "rgb8")
-      : dir(test::tempDir(name)), port(freeTcpPort()) {
-    uri = "http://127.0.0.1:" + std::to_string(port);
-    log = (dir / "twists.log").string();
-    const std::string env_home = "ROS_HOME=" + dir.string();
-    master = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/bin/env", env_home, "rosmaster", "--core", "-p",
-                                 std::to_string(port)},
-        dir.string());
-    node = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/bin/env", env_home, "ROS_MASTER_URI=" + uri,
-                                 "ROS_IP=127.0.0.1", GNM_PYTHON,
-                                 test::sourcePath("tests/robots/bridges/ros_test_node.py"), "--log",
-                                 log, "--encoding", encoding},
-        dir.string());
-  }
-  RobotConfig config(const std::string& more = "") const {
-    return test::robotFrom("  type: ros\n  master_uri: " + uri +
-                           "\n  startup_timeout: 15\n  watchdog_timeout: 0.3\n" + more);
-  }
-  std::filesystem::path dir;
-  int port;
-  std::string uri, log;
-  std::unique_ptr<ChildProcess> master, node;
-};
+using test::freeTcpPort;
+using test::RosWorld;
 
 TEST(RosRobot, ImagesOdometryInTwistOut) {
   RosWorld world("ros_flow");
