@@ -11,7 +11,7 @@ test). The format, the sampling and the frame cache: gnm_tools/dataset.py.
 
 import sys
 
-from gnm_tools.dataset import main
+from gnm_tools.dataset_cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

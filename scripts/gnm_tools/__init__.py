@@ -5,7 +5,9 @@ Network and data:
     checkpoint      reads the authors' checkpoints and this project's; writes this project's
     preprocess      image preprocessing of a bundle: the authors' libraries and the spec
     network_input   uint8 frames -> normalised network tensors (training and evaluation)
-    dataset         datasets in the authors' format: loading, caching, sampling (gnm_dataset.py)
+    dataset         datasets in the authors' format: loading, validation, caching
+    sampling        training batches from loaded splits, and the fixed evaluation set
+    dataset_cli     gnm_dataset.py's check and synth commands
 Bundles:
     export          checkpoint -> ONNX bundle with the OpenCV parity check (export_gnm.py)
     opencv_bundle   a bundle's graphs run in OpenCV DNN as the C++ runtime runs them

@@ -9,7 +9,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from gnm_tools import dataset as gnm_dataset
+from gnm_tools import sampling
 from gnm_tools import network_input
 from gnm_tools import photometric
 from gnm_tools import preprocess as gnm_preprocess
@@ -38,11 +38,11 @@ class InputMaker:
         self.turn_weight = args.turn_weight
         self.channels_last = not args.no_channels_last
 
-    def __call__(self, batch: gnm_dataset.Batch, rng: np.random.Generator,
+    def __call__(self, batch: sampling.Batch, rng: np.random.Generator,
                  shard: Optional[Tuple[int, int]] = None):
         return self.finish(self.prepare(batch, rng, shard))
 
-    def prepare(self, batch: gnm_dataset.Batch, rng: np.random.Generator,
+    def prepare(self, batch: sampling.Batch, rng: np.random.Generator,
                 shard: Optional[Tuple[int, int]] = None) -> Tuple:
         """uint8 frames, labels and augmentation parameters of rows shard = (lo, hi) of the
         batch (all rows by default), as CPU tensors.

@@ -16,6 +16,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from gnm_tools import dataset as gnm_dataset
+from gnm_tools import sampling
 from gnm_tools import preprocess as gnm_preprocess
 from gnm_tools.network_input import to_network_input
 
@@ -61,7 +62,7 @@ def _pair_acc(near: np.ndarray, far: np.ndarray) -> Optional[tuple]:
     return float((diff > 0).sum() + 0.5 * (diff == 0).sum()), int(diff.size)
 
 
-def distance_scores(ev: gnm_dataset.EvalSet, dist: np.ndarray, obs_ids: np.ndarray) -> Dict:
+def distance_scores(ev: sampling.EvalSet, dist: np.ndarray, obs_ids: np.ndarray) -> Dict:
     """Pairwise accuracies and Spearman correlations of predicted distances dist [G]."""
     far_c = far_n = neg_c = neg_n = 0.0
     rhos, pooled_pred, pooled_true = [], [], []
@@ -113,7 +114,7 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.corrcoef(a, b)[0, 1])
 
 
-def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.ndarray,
+def waypoint_scores(ev: sampling.EvalSet, actions: np.ndarray, obs_ids: np.ndarray,
                     step_length: float) -> Dict:
     """Waypoint scores over goals 2..10 ahead of the given observations, and the baseline."""
     lo, hi = gnm_dataset.ACTION_RANGE
@@ -127,7 +128,7 @@ def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.nd
     end_err = np.linalg.norm(pred[:, -1, :2] - label[:, -1, :2], axis=-1)
     mean_err = np.linalg.norm(pred[:, :, :2] - label[:, :, :2], axis=-1).mean(1)
     cos = _cos(pred[:, :, :2], label[:, :, :2]).mean(1)
-    heading = np.abs(gnm_dataset.wrap_angle(np.arctan2(pred[:, -1, 3], pred[:, -1, 2])
+    heading = np.abs(sampling.wrap_angle(np.arctan2(pred[:, -1, 3], pred[:, -1, 2])
                                             - np.arctan2(label[:, -1, 3], label[:, -1, 2])))
     straight = np.zeros_like(label[:, :, :2])
     straight[:, :, 0] = step_length * np.arange(1, L + 1)
@@ -165,14 +166,14 @@ def waypoint_scores(ev: gnm_dataset.EvalSet, actions: np.ndarray, obs_ids: np.nd
     return out
 
 
-def mean_step_length(ev: gnm_dataset.EvalSet, obs_ids: np.ndarray) -> float:
+def mean_step_length(ev: sampling.EvalSet, obs_ids: np.ndarray) -> float:
     """Mean distance between consecutive label waypoints (the straight baseline's speed)."""
     xy = ev.actions[obs_ids, :, :2].astype(np.float64)
     xy = np.concatenate([np.zeros_like(xy[:, :1]), xy], 1)
     return float(np.linalg.norm(np.diff(xy, axis=1), axis=-1).mean()) if len(xy) else 0.0
 
 
-def score(ev: gnm_dataset.EvalSet, data: gnm_dataset.SplitData, dist: np.ndarray,
+def score(ev: sampling.EvalSet, data: gnm_dataset.SplitData, dist: np.ndarray,
           actions: Optional[np.ndarray]) -> Dict[str, Any]:
     """All scores, overall and per dataset (distances dist [G], actions [G, L, 4] or None)."""
     groups = {"all": np.arange(len(ev.obs_traj))}
@@ -288,8 +289,8 @@ class BundlePredictor:
         return dist, act
 
 
-def run_predictor(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
-                  ev: gnm_dataset.EvalSet, chunk: int = 8, goal_transform=None):
+def run_predictor(predictor, data: gnm_dataset.SplitData, sampler: sampling.Sampler,
+                  ev: sampling.EvalSet, chunk: int = 8, goal_transform=None):
     """Predicted distance [G] and waypoints [G, L, 4] for every (observation, goal) pair;
     goal_transform(goals_u8, pair_ids), when given, changes the goal images first."""
     ctx = sampler.context_index(ev.obs_traj, ev.obs_time)
@@ -306,8 +307,8 @@ def run_predictor(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.S
     return dist, act
 
 
-def pixel_distances(ev: gnm_dataset.EvalSet, data: gnm_dataset.SplitData,
-                    sampler: gnm_dataset.Sampler, goal_transform=None) -> np.ndarray:
+def pixel_distances(ev: sampling.EvalSet, data: gnm_dataset.SplitData,
+                    sampler: sampling.Sampler, goal_transform=None) -> np.ndarray:
     """Baseline distance: mean absolute difference of current frame and goal, per pair."""
     cur = sampler.traj_start[ev.obs_traj] + ev.obs_time
     out = np.zeros(len(ev.goal_frame), np.float32)
@@ -330,8 +331,8 @@ def goal_relighting(stops: float, noise: float, seed: int):
     return lambda goals, pair_ids: photometric.relight_goals(goals, pair_ids, stops, noise, seed)
 
 
-def evaluate(predictor, data: gnm_dataset.SplitData, sampler: gnm_dataset.Sampler,
-             ev: gnm_dataset.EvalSet, pixel_baseline: bool = False,
+def evaluate(predictor, data: gnm_dataset.SplitData, sampler: sampling.Sampler,
+             ev: sampling.EvalSet, pixel_baseline: bool = False,
              relight: Optional[Tuple[float, float, int]] = None) -> Dict[str, Any]:
     """Scores with the goals as recorded, and with relight = (stops, noise, seed) the same
     pairs with the goals relit (goal_relit)."""
@@ -456,9 +457,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                                       cache_dir=None if args.cache_dir == "none"
                                       else args.cache_dir,
                                       threads=args.threads, quiet=True)
-        sampler = gnm_dataset.Sampler(data, k, predictor.len_traj_pred, normalised,
+        sampler = sampling.Sampler(data, k, predictor.len_traj_pred, normalised,
                                       min_history=gnm_dataset.EVAL_MIN_HISTORY)
-        ev = gnm_dataset.build_eval_set(sampler, args.max_obs, args.negatives, args.seed,
+        ev = sampling.build_eval_set(sampler, args.max_obs, args.negatives, args.seed,
                                         cross_view=args.cross_view)
     except gnm_dataset.DataError as e:
         print(f"eval_offline: error: {e}", file=sys.stderr)

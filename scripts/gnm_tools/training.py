@@ -20,6 +20,7 @@ from typing import Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from gnm_tools import dataset as gnm_dataset
+from gnm_tools import sampling
 from gnm_tools import distributed
 from gnm_tools import preprocess as gnm_preprocess
 from gnm_tools.batches import InputMaker
@@ -337,7 +338,7 @@ def run(args, command: str) -> int:
                                             args.on_bad_data, min_length=need,
                                             cache_dir=cache_dir, threads=args.threads,
                                             quiet=not dist_.main, shared=world > 1)
-        sampler = gnm_dataset.Sampler(train_data, args.context_size, args.len_traj_pred,
+        sampler = sampling.Sampler(train_data, args.context_size, args.len_traj_pred,
                                       normalised, args.negative_prob,
                                       turn_threshold_deg=args.turn_deg,
                                       cross_view_prob=args.cross_view_prob)
@@ -350,17 +351,17 @@ def run(args, command: str) -> int:
                                                preprocess, args.on_bad_data,
                                                min_length=need_eval, cache_dir=cache_dir,
                                                threads=args.threads)
-            ts = gnm_dataset.Sampler(test_data, args.context_size, args.len_traj_pred,
+            ts = sampling.Sampler(test_data, args.context_size, args.len_traj_pred,
                                      normalised, min_history=gnm_dataset.EVAL_MIN_HISTORY)
-            evals.append(("test", test_data, ts, gnm_dataset.build_eval_set(ts, args.eval_obs)))
+            evals.append(("test", test_data, ts, sampling.build_eval_set(ts, args.eval_obs)))
             if (ts.traj_view >= 0).any():     # distances across two camera mounts, apart
                 evals.append(("test_cross_view", test_data, ts,
-                              gnm_dataset.build_eval_set(ts, args.eval_obs, cross_view=True)))
+                              sampling.build_eval_set(ts, args.eval_obs, cross_view=True)))
         if args.eval_train_obs > 0 and not args.bench and dist_.main:
-            tr = gnm_dataset.Sampler(train_data, args.context_size, args.len_traj_pred,
+            tr = sampling.Sampler(train_data, args.context_size, args.len_traj_pred,
                                      normalised, min_history=gnm_dataset.EVAL_MIN_HISTORY)
             evals.append(("train", train_data, tr,
-                          gnm_dataset.build_eval_set(tr, args.eval_train_obs, seed=4321)))
+                          sampling.build_eval_set(tr, args.eval_train_obs, seed=4321)))
         return train_data, sampler, evals
 
     train_data, sampler, evals = staged(dist_, load_data)
@@ -797,7 +798,7 @@ def bench(args, dist_, device, step_loader, make_step, train_step, step, max_ste
     return 0
 
 
-def dataset_sampling(sampler: gnm_dataset.Sampler, balance: str) -> Optional[np.ndarray]:
+def dataset_sampling(sampler: sampling.Sampler, balance: str) -> Optional[np.ndarray]:
     """Per-observation sampling probabilities for --dataset-balance (None: a plain shuffle).
 
     Dataset d gets a share proportional to weight_d * n_d ** a of the draws (weight_d from its

@@ -24,6 +24,7 @@ SCRIPTS = os.path.dirname(HERE)
 sys.path.insert(0, SCRIPTS)
 
 from gnm_tools import dataset as gnm_dataset  # noqa: E402
+from gnm_tools import sampling  # noqa: E402
 from gnm_tools import evaluation  # noqa: E402
 from gnm_tools import network_input  # noqa: E402
 
@@ -62,7 +63,7 @@ def test_labels() -> None:
     ang = i * w
     left = (np.stack([r * np.sin(ang), r * (1 - np.cos(ang))], 1), ang.copy())
     data = fake_split([straight, left], spacing=step)
-    s = gnm_dataset.Sampler(data, context_size=5, len_traj_pred=5)
+    s = sampling.Sampler(data, context_size=5, len_traj_pred=5)
     a = s.action_labels(np.array([0]), np.array([10]))[0]
     check(np.allclose(a[:, 0], np.arange(1, 6), atol=1e-9) and np.allclose(a[:, 1], 0, atol=1e-9)
           and np.allclose(a[:, 2], 1) and np.allclose(a[:, 3], 0, atol=1e-9),
@@ -71,7 +72,7 @@ def test_labels() -> None:
     check(np.all(b[:, 1] > 0) and np.all(b[:, 3] > 0) and np.all(np.diff(b[:, 0]) > 0),
           "left turn: y > 0 and sin(dyaw) > 0 (x forward, y left)")
     check(abs(math.atan2(b[-1, 3], b[-1, 2]) - 5 * w) < 1e-6, "dyaw of waypoint 5 = 5 * 0.05")
-    raw = gnm_dataset.Sampler(data, 5, 5, normalised=False).action_labels(
+    raw = sampling.Sampler(data, 5, 5, normalised=False).action_labels(
         np.array([0]), np.array([10]))[0]
     check(np.allclose(raw[:, 0], step * np.arange(1, 6)), "--unnormalised: metres")
     check(len(s) == 2 * (T - 5 - 5), "observations per trajectory: T - k - L")
@@ -99,9 +100,9 @@ def test_labels() -> None:
           np.all(m[pos & (batch.distance >= 2) & (batch.distance <= 10)]),
           "action mask exactly on positives 2..10 ahead")
     check(not batch.turning[traj == 0].any(), "straight samples are not turning")
-    s0 = gnm_dataset.Sampler(data, context_size=0, len_traj_pred=5, min_history=5)
-    ev = gnm_dataset.build_eval_set(s0, 5, 2)
-    ev5 = gnm_dataset.build_eval_set(gnm_dataset.Sampler(data, 5, 5, min_history=5), 5, 2)
+    s0 = sampling.Sampler(data, context_size=0, len_traj_pred=5, min_history=5)
+    ev = sampling.build_eval_set(s0, 5, 2)
+    ev5 = sampling.build_eval_set(sampling.Sampler(data, 5, 5, min_history=5), 5, 2)
     check(np.array_equal(ev.goal_frame, ev5.goal_frame) and
           np.array_equal(ev.obs_time, ev5.obs_time),
           "evaluation set identical for context 0 and 5 (ablations comparable)")
@@ -126,8 +127,8 @@ def test_metrics() -> None:
     i = np.arange(T)
     trajs = [(np.stack([i * 0.1, np.zeros(T)], 1) + k, np.zeros(T)) for k in range(3)]
     data = fake_split(trajs)
-    s = gnm_dataset.Sampler(data, 5, 5, min_history=5)
-    ev = gnm_dataset.build_eval_set(s, 10, 2)
+    s = sampling.Sampler(data, 5, 5, min_history=5)
+    ev = sampling.build_eval_set(s, 10, 2)
     perfect = ev.goal_dist.astype(np.float32) + 0.01 * ev.goal_negative
     acts = ev.actions[ev.goal_obs]
     r = evaluation.score(ev, data, perfect, acts)["all"]
@@ -259,7 +260,7 @@ def test_second_view(tmp: str) -> None:
           "a view row has its frame's pose")
     check(not np.array_equal(a.frames[tr.view_start + 4], a.frames[tr.start + 4]),
           "view rows hold the view images")
-    smp = gnm_dataset.Sampler(a, cross_view_prob=1.0)
+    smp = sampling.Sampler(a, cross_view_prob=1.0)
     rng = np.random.default_rng(0)
     ids = np.flatnonzero(smp.sample_traj == a.trajectories.index(tr))
     batch = smp.make_batch(np.repeat(ids, 20), rng)
@@ -272,11 +273,11 @@ def test_second_view(tmp: str) -> None:
     off = np.where(in_view, batch.frame_index - tr.view_start, batch.frame_index - tr.start)
     check(bool(np.all(off[pos, -1] - off[pos, -2] == batch.distance[pos])),
           "a cross-view goal keeps its distance label")
-    ev = gnm_dataset.build_eval_set(gnm_dataset.Sampler(a), 10, 0, cross_view=True)
+    ev = sampling.build_eval_set(sampling.Sampler(a), 10, 0, cross_view=True)
     check(bool(np.all(ev.goal_frame >= tr.view_start)) and len(ev.goal_frame) > 0,
           "the cross-view evaluation takes every goal from the second view")
     try:
-        gnm_dataset.build_eval_set(gnm_dataset.Sampler(plain), 10, 0, cross_view=True)
+        sampling.build_eval_set(sampling.Sampler(plain), 10, 0, cross_view=True)
         check(False, "cross-view evaluation without views is refused")
     except gnm_dataset.DataError as e:
         check("second view" in str(e), "cross-view evaluation without views is refused")

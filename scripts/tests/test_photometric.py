@@ -25,6 +25,7 @@ sys.path.insert(0, os.path.dirname(HERE))
 import torch  # noqa: E402
 
 from gnm_tools import dataset as gnm_dataset  # noqa: E402
+from gnm_tools import sampling  # noqa: E402
 from gnm_tools import photometric as ph  # noqa: E402
 from gnm_tools.batches import InputMaker  # noqa: E402
 
@@ -105,7 +106,7 @@ def test_apply() -> None:
 def tiny_batch(b=8, f=3, h=12, w=16):
     rng = np.random.default_rng(0)
     frames = rng.integers(0, 256, (40, h, w, 3), dtype=np.uint8)
-    batch = gnm_dataset.Batch(frame_index=rng.integers(0, 40, (b, f + 1)),
+    batch = sampling.Batch(frame_index=rng.integers(0, 40, (b, f + 1)),
                               distance=np.zeros(b, np.float32),
                               actions=np.zeros((b, 5, 4), np.float32),
                               action_mask=np.ones(b, np.float32), turning=np.zeros(b, bool),
@@ -165,9 +166,9 @@ def test_eval_relit() -> None:
         specs = gnm_dataset.load_specs([tmp], None)
         data = gnm_dataset.load_split(specs, "test", (85, 64), "crop_4_3_bicubic", "stop",
                                       min_length=10, cache_dir=None, threads=1, quiet=True)
-        sampler = gnm_dataset.Sampler(data, 5, 5, True,
+        sampler = sampling.Sampler(data, 5, 5, True,
                                       min_history=gnm_dataset.EVAL_MIN_HISTORY)
-        ev = gnm_dataset.build_eval_set(sampler, 4, 2, 1)
+        ev = sampling.build_eval_set(sampler, 4, 2, 1)
 
         class PixelPredictor:
             """Distance = mean |current frame - goal|: fooled by light by construction."""

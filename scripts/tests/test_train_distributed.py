@@ -120,6 +120,7 @@ def main() -> int:
     t_start = time.time()
     try:
         from gnm_tools import dataset as gnm_dataset
+        from gnm_tools import sampling
         data = os.path.join(tmp, "data")
         shutil.rmtree(data, ignore_errors=True)
         for d in ("ref", "ddp", "kill", "hung", "bad"):
@@ -281,7 +282,7 @@ def main() -> int:
               [("recon", 3.0, 0.25), ("sim", 1.0, 0.2)],
               "mixture config: weights, the authors' spacing for 'recon'")
         split = gnm_dataset.load_split(specs, "train", (42, 32), cache_dir=None, quiet=True)
-        smp = gnm_dataset.Sampler(split, 5, 5)
+        smp = sampling.Sampler(split, 5, 5)
         prob = training.dataset_sampling(smp, "proportional")
         ds = smp.traj_ds[smp.sample_traj]
         n = np.bincount(ds)
@@ -290,7 +291,7 @@ def main() -> int:
         check(abs(share[0] - want) < 1e-9, f"dataset shares follow weight x size "
                                            f"({share[0]:.3f} vs {want:.3f})")
         check(training.dataset_sampling(
-            gnm_dataset.Sampler(gnm_dataset.load_split(gnm_dataset.load_specs([data]), "train",
+            sampling.Sampler(gnm_dataset.load_split(gnm_dataset.load_specs([data]), "train",
                                                        (42, 32), cache_dir=None, quiet=True),
                                 5, 5), "proportional") is None,
               "no weights: a plain shuffle, as before")
