@@ -156,10 +156,15 @@ TEST(ProcessRobot, AHungBridgeFaultsInOnePeriodPlusTheGraceAndNothingMovesAfter)
       processDriver(b, withFrames(b) + ", --hang-after-frames, 10, --ignore-quit, --log-times", "",
                     std::to_string(kGrace))));
   robot->start();
-  // Commands from another thread as fast as they come, so one in flight meets the fault.
+  // Commands from another thread, a thousand a second (a hundred per frame), so one in flight
+  // meets the fault. Not a busy loop: on a loaded 2-core machine that flooded the bridge's stdin
+  // and starved it of the time to send its frames.
   std::atomic<bool> commanding{true};
   std::thread commander([&] {
-    while (commanding) robot->command({0.2, 0.0, 0.3});
+    while (commanding) {
+      robot->command({0.2, 0.0, 0.3});
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   });
   std::string fault;
   try {
